@@ -1,0 +1,65 @@
+// The entry points: render a scene lit by point lights.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "raycaster/image.hpp"
+#include "raycaster/light.hpp"
+
+namespace raycaster {
+
+// How the work is scheduled. Every engine produces the same bits.
+enum class Engine {
+    sequential,  // one thread, no threading code at all
+    lights,      // pthreads, each a contiguous share of the lights, merged under a mutex
+    columns,     // pthreads, each a contiguous block of columns
+};
+
+// "sequential", "lights" or "columns". Throws std::invalid_argument otherwise.
+Engine parse_engine(std::string_view name);
+std::string_view engine_name(Engine engine);
+
+struct RenderOptions {
+    Engine engine = Engine::sequential;  // which scheduler runs the kernel
+    int max_threads = 1;                 // upper bound on threads for the parallel engines; >= 1
+    bool prune = true;  // exact shortcuts (radius cull, obstacle-free boxes, saturation);
+                        // false walks every (pixel, light) pair: the reference path
+};
+
+// What a render did, summed over all threads. Counts are of (pixel, light) pairs.
+struct RenderStats {
+    std::uint64_t pairs_considered = 0;  // pairs inside the image and some light's region
+    std::uint64_t obstacle_pixels = 0;   // pairs skipped because the pixel is solid
+    std::uint64_t culled_by_radius = 0;  // pairs whose contribution truncates to 0
+    std::uint64_t saturated = 0;         // pairs skipped because the pixel was already white
+    std::uint64_t adjacent = 0;          // pairs lit because P is within one pixel of L
+    std::uint64_t clear_boxes = 0;       // pairs lit because no obstacle lies near their segment
+    std::uint64_t walks = 0;             // course walks performed
+    std::uint64_t steps = 0;             // steps taken by those walks
+    std::uint64_t shadowed = 0;          // walks that met an obstacle
+    int threads = 0;                     // threads the engine started (0 for sequential)
+    double prepare_seconds = 0;          // building the obstacle tables
+    double light_seconds = 0;            // accumulating light (including any merge)
+    double shade_seconds = 0;            // the final shading pass
+};
+
+// Renders `scene` lit by `lights`: each non-obstacle pixel receives the saturating
+// sum of the contributions of the lights whose course walk reaches it, shaded by
+// the scene's own colour; obstacle pixels are black (see raycaster.hpp for the
+// rules). Zero lights give a black image.
+// Throws std::invalid_argument when options.max_threads < 1, when the scene is
+// empty, or when a light lies outside the scene or has a strength that is not
+// finite and positive; std::system_error when a thread cannot be started (the
+// threads already started are joined first).
+Image render(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options = {},
+             RenderStats* stats = nullptr);
+
+// The assignment's three entry points, each equal to render() with that engine.
+Image raycast_sequential(const Image& scene, const std::vector<Light>& lights);
+Image raycast_parallel_lights(const Image& scene, const std::vector<Light>& lights, int max_threads);
+Image raycast_parallel_columns(const Image& scene, const std::vector<Light>& lights, int max_threads);
+
+}  // namespace raycaster

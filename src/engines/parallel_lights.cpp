@@ -1,0 +1,50 @@
+// Light-parallel: each thread takes a contiguous share of the lights, lights them
+// into a private accumulator covering only its lights' reach, then adds that
+// into the shared accumulator under a pthread mutex. Saturating addition of
+// non-negative values is order-free, so the merge order does not change a bit.
+// Shading runs after every thread has been joined.
+#include <algorithm>
+#include <chrono>
+
+#include "engines/engines.hpp"
+#include "engines/split.hpp"
+#include "engines/threads.hpp"
+
+namespace raycaster::detail {
+
+Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
+    using clock = std::chrono::steady_clock;
+    const Box image = job.obstacles.bounds();
+    const std::size_t count = job.lights.size();
+    const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(job.max_threads), count);
+
+    const auto t0 = clock::now();
+    Accumulator shared(image);
+    PthreadMutex mutex;
+    std::vector<RenderStats> per_thread(threads);
+    run_on_threads(threads, [&](std::size_t t) {
+        const Range mine = split(count, threads, t);
+        Box box;  // only the pixels these lights can reach
+        for (std::size_t i = mine.begin; i < mine.end; ++i) {
+            box = box.unite(job.prune ? job.lights[i].reach : image);
+        }
+        Accumulator local(box);
+        for (std::size_t i = mine.begin; i < mine.end; ++i) {
+            light_region(job.obstacles, job.lights[i], box, job.prune, local, per_thread[t]);
+        }
+        PthreadMutex::Lock lock(mutex);
+        shared.add(local);
+    });
+    for (const RenderStats& s : per_thread) add_counts(stats, s);
+    const auto t1 = clock::now();
+
+    Image out(image.x1, image.y1);
+    shade_region(job.scene, job.obstacles, shared, image, out);
+    const auto t2 = clock::now();
+    stats.threads = static_cast<int>(threads);
+    stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();
+    stats.shade_seconds = std::chrono::duration<double>(t2 - t1).count();
+    return out;
+}
+
+}  // namespace raycaster::detail

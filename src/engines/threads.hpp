@@ -1,0 +1,46 @@
+// The engines' only use of threads: start n pthreads, join every one of them.
+#pragma once
+
+#include <pthread.h>
+
+#include <cstddef>
+#include <functional>
+
+namespace raycaster::detail {
+
+using ThreadCreateFn = int (*)(pthread_t*, const pthread_attr_t*, void* (*)(void*), void*);
+
+// Test seam: the function used in place of pthread_create from now on; nullptr
+// restores pthread_create. Not thread-safe: set it before rendering.
+void set_thread_create_for_testing(ThreadCreateFn create);
+
+// Runs work(i) for every i in [0, count), each on its own pthread, and joins
+// them all before returning. If a worker throws, the first exception (in order
+// of i) is rethrown after every thread has been joined. If starting thread k
+// fails, threads 0..k-1 are joined and std::system_error is thrown, naming k.
+void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& work);
+
+// A pthread mutex held for the lifetime of the guard.
+class PthreadMutex {
+public:
+    PthreadMutex() { pthread_mutex_init(&mutex_, nullptr); }
+    ~PthreadMutex() { pthread_mutex_destroy(&mutex_); }
+    PthreadMutex(const PthreadMutex&) = delete;
+    PthreadMutex& operator=(const PthreadMutex&) = delete;
+
+    class Lock {
+    public:
+        explicit Lock(PthreadMutex& m) : mutex_(m.mutex_) { pthread_mutex_lock(&mutex_); }
+        ~Lock() { pthread_mutex_unlock(&mutex_); }
+        Lock(const Lock&) = delete;
+        Lock& operator=(const Lock&) = delete;
+
+    private:
+        pthread_mutex_t& mutex_;
+    };
+
+private:
+    pthread_mutex_t mutex_;
+};
+
+}  // namespace raycaster::detail

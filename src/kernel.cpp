@@ -1,0 +1,139 @@
+#include "kernel.hpp"
+
+#include <cmath>
+
+#include "raycaster/color.hpp"
+#include "raycaster/walk.hpp"
+
+namespace raycaster::detail {
+
+ObstacleMap::ObstacleMap(const Image& scene) : width_(scene.width()), height_(scene.height()) {
+    solid_.resize(scene.pixels().size());
+    table_.assign(static_cast<std::size_t>(width_ + 1) * static_cast<std::size_t>(height_ + 1), 0);
+    const std::size_t stride = static_cast<std::size_t>(width_) + 1;
+    for (int y = 0; y < height_; ++y) {
+        std::uint32_t row = 0;
+        for (int x = 0; x < width_; ++x) {
+            const bool s = is_obstacle(scene.at(x, y));
+            solid_[index(x, y)] = s ? 1 : 0;
+            row += s ? 1 : 0;
+            table_[(y + 1) * stride + (x + 1)] = table_[y * stride + (x + 1)] + row;
+        }
+        count_ += row;
+    }
+}
+
+bool ObstacleMap::clear(Box box) const {
+    const Box b = box.intersect(bounds());
+    if (b.empty()) return true;
+    return sum_at(b.x1, b.y1) - sum_at(b.x0, b.y1) - sum_at(b.x1, b.y0) + sum_at(b.x0, b.y0) == 0;
+}
+
+PreparedLight prepare_light(const Light& light, Box image) {
+    PreparedLight p{light, -1, {}};
+    const std::uint8_t brightest = std::max({light.color.r, light.color.g, light.color.b});
+    const PixelLocation at = light.position;
+    // The farthest pixel of the image from the light bounds the search.
+    const std::int64_t fx = std::max<std::int64_t>(at.x - image.x0, image.x1 - 1 - at.x);
+    const std::int64_t fy = std::max<std::int64_t>(at.y - image.y0, image.y1 - 1 - at.y);
+    const std::int64_t far_d2 = fx * fx + fy * fy;
+    auto visible_at = [&](std::int64_t d2) { return scale_channel(brightest, falloff(d2, light.strength)) >= 1; };
+    if (brightest == 0 || image.empty() || !visible_at(0)) return p;
+    if (visible_at(far_d2)) {
+        p.max_d2 = far_d2;
+    } else {  // visible_at(lo) and !visible_at(hi): bisect for the last visible d^2
+        std::int64_t lo = 0, hi = far_d2;
+        while (hi - lo > 1) {
+            const std::int64_t mid = lo + (hi - lo) / 2;
+            (visible_at(mid) ? lo : hi) = mid;
+        }
+        p.max_d2 = lo;
+    }
+    auto r = static_cast<std::int64_t>(std::sqrt(static_cast<double>(p.max_d2)));
+    while (r * r > p.max_d2) --r;
+    while ((r + 1) * (r + 1) <= p.max_d2) ++r;
+    const auto clamp = [](std::int64_t v, int lo, int hi) {
+        return static_cast<int>(std::clamp<std::int64_t>(v, lo, hi));
+    };
+    p.reach = Box{clamp(at.x - r, image.x0, image.x1), clamp(at.y - r, image.y0, image.y1),
+                  clamp(at.x + r + 1, image.x0, image.x1), clamp(at.y + r + 1, image.y0, image.y1)};
+    return p;
+}
+
+void Accumulator::add(const Accumulator& other) {
+    const Box b = box_.intersect(other.box_);
+    for (int y = b.y0; y < b.y1; ++y) {
+        for (int x = b.x0; x < b.x1; ++x) at(x, y) = saturating_add(at(x, y), other.at(x, y));
+    }
+}
+
+void light_region(const ObstacleMap& obstacles, const PreparedLight& prepared, Box region, bool prune,
+                  Accumulator& acc, RenderStats& stats) {
+    const Light& light = prepared.light;
+    const PixelLocation from = light.position;
+    const Box box = prune ? region.intersect(prepared.reach) : region.intersect(obstacles.bounds());
+    if (prune && prepared.max_d2 < 0) return;
+    const auto solid = [&obstacles](int x, int y) { return obstacles.solid(x, y); };
+
+    for (int y = box.y0; y < box.y1; ++y) {
+        const std::int64_t dy = y - from.y;
+        for (int x = box.x0; x < box.x1; ++x) {
+            ++stats.pairs_considered;
+            if (obstacles.solid_unchecked(x, y)) {
+                ++stats.obstacle_pixels;
+                continue;
+            }
+            const std::int64_t dx = x - from.x;
+            const std::int64_t d2 = dx * dx + dy * dy;
+            if (prune && d2 > prepared.max_d2) {
+                ++stats.culled_by_radius;
+                continue;
+            }
+            Color& sum = acc.at(x, y);
+            if (prune && sum == kWhite) {
+                ++stats.saturated;
+                continue;
+            }
+            const PixelLocation to{x, y};
+            bool lit;
+            if (to.adjacent_to(from)) {
+                ++stats.adjacent;
+                lit = true;
+            } else if (prune && obstacles.clear(Box{std::min(x, from.x) - 1, std::min(y, from.y) - 1,
+                                                    std::max(x, from.x) + 2, std::max(y, from.y) + 2})) {
+                // The walk only tests cells within one pixel of the box spanned by
+                // L and P; none of them is solid, so it cannot be stopped.
+                ++stats.clear_boxes;
+                lit = true;
+            } else {
+                ++stats.walks;
+                lit = course_visible(from, to, solid, &stats.steps);
+                if (!lit) ++stats.shadowed;
+            }
+            if (lit) sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
+        }
+    }
+}
+
+void shade_region(const Image& scene, const ObstacleMap& obstacles, const Accumulator& acc, Box region,
+                  Image& out) {
+    for (int y = region.y0; y < region.y1; ++y) {
+        for (int x = region.x0; x < region.x1; ++x) {
+            out.at(x, y) = obstacles.solid_unchecked(x, y) ? kBlack : shade(acc.at(x, y), scene.at(x, y));
+        }
+    }
+}
+
+void add_counts(RenderStats& a, const RenderStats& b) {
+    a.pairs_considered += b.pairs_considered;
+    a.obstacle_pixels += b.obstacle_pixels;
+    a.culled_by_radius += b.culled_by_radius;
+    a.saturated += b.saturated;
+    a.adjacent += b.adjacent;
+    a.clear_boxes += b.clear_boxes;
+    a.walks += b.walks;
+    a.steps += b.steps;
+    a.shadowed += b.shadowed;
+}
+
+}  // namespace raycaster::detail
