@@ -21,7 +21,7 @@ function(raycaster_test name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 120)
 endfunction()
 
-foreach(label unit references conformance hard_cases cli)
+foreach(label unit references conformance hard_cases cli timing)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/*_test.cpp)
   foreach(source ${sources})
     get_filename_component(name ${source} NAME_WE)
