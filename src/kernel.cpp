@@ -60,37 +60,40 @@ PreparedLight prepare_light(const Light& light, Box image) {
     return p;
 }
 
-void Accumulator::add(const Accumulator& other) {
-    const Box b = box_.intersect(other.box_);
-    for (int y = b.y0; y < b.y1; ++y) {
-        for (int x = b.x0; x < b.x1; ++x) at(x, y) = saturating_add(at(x, y), other.at(x, y));
-    }
+using CourseBuffer = Buffer<Color>;
+
+std::unique_ptr<LightBuffer> CourseKernel::make_buffer(Box box) const { return std::make_unique<CourseBuffer>(box); }
+
+Box CourseKernel::reach(const PreparedLight& light) const { return prune_ ? light.reach : obstacles_.bounds(); }
+
+void CourseKernel::merge(LightBuffer& into, const LightBuffer& from) const {
+    static_cast<CourseBuffer&>(into).add(static_cast<const CourseBuffer&>(from));
 }
 
-void light_region(const ObstacleMap& obstacles, const PreparedLight& prepared, Box region, bool prune,
-                  Accumulator& acc, RenderStats& stats) {
+void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer& buffer, RenderStats& stats) const {
+    auto& acc = static_cast<CourseBuffer&>(buffer);
     const Light& light = prepared.light;
     const PixelLocation from = light.position;
-    const Box box = prune ? region.intersect(prepared.reach) : region.intersect(obstacles.bounds());
-    if (prune && prepared.max_d2 < 0) return;
-    const auto solid = [&obstacles](int x, int y) { return obstacles.solid(x, y); };
+    if (prune_ && prepared.max_d2 < 0) return;
+    const Box box = region.intersect(reach(prepared));
+    const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
 
     for (int y = box.y0; y < box.y1; ++y) {
         const std::int64_t dy = y - from.y;
         for (int x = box.x0; x < box.x1; ++x) {
             ++stats.pairs_considered;
-            if (obstacles.solid_unchecked(x, y)) {
+            if (obstacles_.solid_unchecked(x, y)) {
                 ++stats.obstacle_pixels;
                 continue;
             }
             const std::int64_t dx = x - from.x;
             const std::int64_t d2 = dx * dx + dy * dy;
-            if (prune && d2 > prepared.max_d2) {
+            if (prune_ && d2 > prepared.max_d2) {
                 ++stats.culled_by_radius;
                 continue;
             }
             Color& sum = acc.at(x, y);
-            if (prune && sum == kWhite) {
+            if (prune_ && sum == kWhite) {
                 ++stats.saturated;
                 continue;
             }
@@ -99,8 +102,8 @@ void light_region(const ObstacleMap& obstacles, const PreparedLight& prepared, B
             if (to.adjacent_to(from)) {
                 ++stats.adjacent;
                 lit = true;
-            } else if (prune && obstacles.clear(Box{std::min(x, from.x) - 1, std::min(y, from.y) - 1,
-                                                    std::max(x, from.x) + 2, std::max(y, from.y) + 2})) {
+            } else if (prune_ && obstacles_.clear(Box{std::min(x, from.x) - 1, std::min(y, from.y) - 1,
+                                                      std::max(x, from.x) + 2, std::max(y, from.y) + 2})) {
                 // The walk only tests cells within one pixel of the box spanned by
                 // L and P; none of them is solid, so it cannot be stopped.
                 ++stats.clear_boxes;
@@ -115,11 +118,11 @@ void light_region(const ObstacleMap& obstacles, const PreparedLight& prepared, B
     }
 }
 
-void shade_region(const Image& scene, const ObstacleMap& obstacles, const Accumulator& acc, Box region,
-                  Image& out) {
+void CourseKernel::shade(const LightBuffer& buffer, Box region, Image& out) const {
+    const auto& acc = static_cast<const CourseBuffer&>(buffer);
     for (int y = region.y0; y < region.y1; ++y) {
         for (int x = region.x0; x < region.x1; ++x) {
-            out.at(x, y) = obstacles.solid_unchecked(x, y) ? kBlack : shade(acc.at(x, y), scene.at(x, y));
+            out.at(x, y) = obstacles_.solid_unchecked(x, y) ? kBlack : raycaster::shade(acc.at(x, y), scene_.at(x, y));
         }
     }
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "raycaster/image.hpp"
@@ -79,40 +80,87 @@ struct PreparedLight {
 
 PreparedLight prepare_light(const Light& light, Box image);
 
-// Light accumulated over a box: row-major, 8-bit saturating per channel.
-class Accumulator {
+// Light accumulated over a box of pixels, row-major. What a cell holds depends on
+// the kernel (8-bit saturating channels for the course model); engines only ever
+// create, fill, merge and shade buffers through a Kernel.
+class LightBuffer {
 public:
-    Accumulator() = default;
-    explicit Accumulator(Box box)
-        : box_(box), pixels_(static_cast<std::size_t>(std::max<std::int64_t>(box.area(), 0))) {}
-
+    explicit LightBuffer(Box box) : box_(box) {}
+    virtual ~LightBuffer() = default;
     Box box() const { return box_; }
-    Color& at(int x, int y) {
-        return pixels_[static_cast<std::size_t>(y - box_.y0) * static_cast<std::size_t>(box_.x1 - box_.x0) +
-                       static_cast<std::size_t>(x - box_.x0)];
-    }
-    Color at(int x, int y) const { return const_cast<Accumulator*>(this)->at(x, y); }
 
-    // Adds `other` into this accumulator over the overlap of the two boxes.
-    void add(const Accumulator& other);
+protected:
+    std::size_t offset(int x, int y) const {
+        return static_cast<std::size_t>(y - box_.y0) * static_cast<std::size_t>(box_.x1 - box_.x0) +
+               static_cast<std::size_t>(x - box_.x0);
+    }
 
 private:
     Box box_;
-    std::vector<Color> pixels_;
 };
 
-// Adds what `light` gives to every pixel of `region` into `acc` (whose box must
-// contain region ∩ light.reach when pruning, and region otherwise), counting into
-// `stats`. With prune, pairs that cannot change the result are skipped exactly:
-// beyond the light's reach, already white, or lit with no obstacle near their
-// segment; without it every non-obstacle pair is walked.
-void light_region(const ObstacleMap& obstacles, const PreparedLight& light, Box region, bool prune,
-                  Accumulator& acc, RenderStats& stats);
+// A LightBuffer of `Cell`s; `Cell` must offer saturating_add(Cell, Cell), which
+// must be commutative and associative so that merge order never matters.
+template <class Cell>
+class Buffer final : public LightBuffer {
+public:
+    explicit Buffer(Box box)
+        : LightBuffer(box), cells_(static_cast<std::size_t>(std::max<std::int64_t>(box.area(), 0))) {}
 
-// Rule 4 over `region`: output = shade(illumination, scene) for open pixels,
-// black for obstacles.
-void shade_region(const Image& scene, const ObstacleMap& obstacles, const Accumulator& acc, Box region,
-                  Image& out);
+    Cell& at(int x, int y) { return cells_[offset(x, y)]; }
+    const Cell& at(int x, int y) const { return cells_[offset(x, y)]; }
+
+    // Adds `other` into this buffer over the overlap of the two boxes.
+    void add(const Buffer& other) {
+        const Box b = box().intersect(other.box());
+        for (int y = b.y0; y < b.y1; ++y) {
+            for (int x = b.x0; x < b.x1; ++x) at(x, y) = saturating_add(at(x, y), other.at(x, y));
+        }
+    }
+
+private:
+    std::vector<Cell> cells_;
+};
+
+// What one light does to one box of pixels, and how the result is shaded: the
+// only place that decides what a pixel receives. Engines call it from any number
+// of threads at once, each on its own buffer or its own region, so implementations
+// keep no mutable state.
+class Kernel {
+public:
+    virtual ~Kernel() = default;
+
+    // A zeroed buffer covering `box`.
+    virtual std::unique_ptr<LightBuffer> make_buffer(Box box) const = 0;
+    // The pixels `light` can affect (its reach, or the whole image when not pruning).
+    virtual Box reach(const PreparedLight& light) const = 0;
+    // Adds what `light` gives to the pixels of `region` (inside buf's box) into buf.
+    virtual void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const = 0;
+    // Adds `from` into `into` over their overlap. Order-free.
+    virtual void merge(LightBuffer& into, const LightBuffer& from) const = 0;
+    // Writes the final colour of every pixel of `region` (inside buf's box) to out.
+    virtual void shade(const LightBuffer& buf, Box region, Image& out) const = 0;
+};
+
+// The course model (rules 1-9), bit for bit. With prune, pairs that cannot change
+// the result are skipped exactly: beyond the light's reach, already white, or
+// lit with no obstacle near their segment; without it every open pair is walked.
+class CourseKernel final : public Kernel {
+public:
+    CourseKernel(const Image& scene, const ObstacleMap& obstacles, bool prune)
+        : scene_(scene), obstacles_(obstacles), prune_(prune) {}
+
+    std::unique_ptr<LightBuffer> make_buffer(Box box) const override;
+    Box reach(const PreparedLight& light) const override;
+    void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
+    void merge(LightBuffer& into, const LightBuffer& from) const override;
+    void shade(const LightBuffer& buf, Box region, Image& out) const override;
+
+private:
+    const Image& scene_;
+    const ObstacleMap& obstacles_;
+    bool prune_;
+};
 
 // Adds b's counters into a (the timings and thread count are left alone).
 void add_counts(RenderStats& a, const RenderStats& b);

@@ -18,6 +18,36 @@ Engine parse_engine(std::string_view name) {
                                 "' (expected sequential, lights or columns)");
 }
 
+Visibility parse_visibility(std::string_view name) {
+    if (name == "course") return Visibility::course;
+    if (name == "exact") return Visibility::exact;
+    if (name == "fast") return Visibility::fast;
+    throw std::invalid_argument("unknown visibility '" + std::string(name) + "' (expected course, exact or fast)");
+}
+
+Shading parse_shading(std::string_view name) {
+    if (name == "course") return Shading::course;
+    if (name == "precise") return Shading::precise;
+    throw std::invalid_argument("unknown shading '" + std::string(name) + "' (expected course or precise)");
+}
+
+std::string_view visibility_name(Visibility v) {
+    switch (v) {
+        case Visibility::course: return "course";
+        case Visibility::exact: return "exact";
+        case Visibility::fast: return "fast";
+    }
+    return "unknown";
+}
+
+std::string_view shading_name(Shading s) {
+    switch (s) {
+        case Shading::course: return "course";
+        case Shading::precise: return "precise";
+    }
+    return "unknown";
+}
+
 std::string_view engine_name(Engine engine) {
     switch (engine) {
         case Engine::sequential: return "sequential";
@@ -36,7 +66,16 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
         throw std::invalid_argument("scene is empty (" + std::to_string(scene.width()) + "x" +
                                     std::to_string(scene.height()) + ")");
     }
+    if (options.samples < 1) {
+        throw std::invalid_argument("samples must be at least 1, got " + std::to_string(options.samples));
+    }
     validate_lights(lights, scene);
+    if (!options.course_model()) {
+        // The accuracy modes (issue 4) plug in here as another Kernel.
+        throw std::invalid_argument("visibility '" + std::string(visibility_name(options.visibility)) +
+                                    "', shading '" + std::string(shading_name(options.shading)) + "', samples " +
+                                    std::to_string(options.samples) + ": only the course model is built");
+    }
 
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
@@ -50,7 +89,8 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     RenderStats& s = stats ? *stats : local;
     s = RenderStats{};
     s.prepare_seconds = prepare_seconds;
-    const detail::RenderJob job{scene, obstacles, prepared, options.prune, options.max_threads};
+    const detail::CourseKernel kernel(scene, obstacles, options.prune);
+    const detail::RenderJob job{kernel, obstacles.bounds(), prepared, options.max_threads};
     switch (options.engine) {
         case Engine::sequential: return detail::run_sequential(job, s);
         case Engine::lights: return detail::run_parallel_lights(job, s);

@@ -34,6 +34,8 @@ struct Light {
     Color color = kWhite;
     double strength = 1.0;  // the divisor in exp(-d^2 / strength); finite and > 0
     PixelLocation position;
+    double radius = 0.0;  // > 0: an area light of this radius in pixels, sampled for soft
+                          // shadows by the accuracy modes (the course model ignores it)
 
     friend bool operator==(const Light&, const Light&) = default;
 };

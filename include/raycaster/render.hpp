@@ -22,11 +22,37 @@ enum class Engine {
 Engine parse_engine(std::string_view name);
 std::string_view engine_name(Engine engine);
 
+// Which pixels a light reaches (see raycaster.hpp and the README for each rule).
+enum class Visibility {
+    course,  // the course's walk, bit for bit (the default)
+    exact,   // the open segment between pixel centres crosses no obstacle interior
+    fast,    // an O(1)-per-pixel approximation
+};
+
+// How contributions are summed.
+enum class Shading {
+    course,   // each light truncated to 8 bits, summed saturating (the default)
+    precise,  // summed unrounded (fixed point), rounded once at the end
+};
+
+Visibility parse_visibility(std::string_view name);  // throws std::invalid_argument
+Shading parse_shading(std::string_view name);        // throws std::invalid_argument
+std::string_view visibility_name(Visibility v);
+std::string_view shading_name(Shading s);
+
 struct RenderOptions {
     Engine engine = Engine::sequential;  // which scheduler runs the kernel
     int max_threads = 1;                 // upper bound on threads for the parallel engines; >= 1
     bool prune = true;  // exact shortcuts (radius cull, obstacle-free boxes, saturation);
                         // false walks every (pixel, light) pair: the reference path
+    Visibility visibility = Visibility::course;  // which visibility rule decides shadows
+    Shading shading = Shading::course;           // how contributions are summed
+    int samples = 1;  // N: N x N stratified points per receiving pixel (exact visibility); >= 1
+
+    // True when these options ask for nothing but the course model.
+    bool course_model() const {
+        return visibility == Visibility::course && shading == Shading::course && samples == 1;
+    }
 };
 
 // What a render did, summed over all threads. Counts are of (pixel, light) pairs.

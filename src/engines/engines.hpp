@@ -1,5 +1,5 @@
-// The three schedulers. Each lights the whole image through the kernel and
-// returns the shaded result; they differ only in how they share out the work.
+// The three schedulers. Each lights the whole image through a Kernel and returns
+// the shaded result; they differ only in how they share out the work.
 #pragma once
 
 #include <vector>
@@ -10,10 +10,9 @@ namespace raycaster::detail {
 
 // Everything a scheduler needs, prepared once by the dispatcher (render.cpp).
 struct RenderJob {
-    const Image& scene;
-    const ObstacleMap& obstacles;
+    const Kernel& kernel;
+    Box image;
     const std::vector<PreparedLight>& lights;
-    bool prune = true;
     int max_threads = 1;
 };
 

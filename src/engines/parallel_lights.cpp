@@ -1,8 +1,8 @@
 // Light-parallel: each thread takes a contiguous share of the lights, lights them
-// into a private accumulator covering only its lights' reach, then adds that
-// into the shared accumulator under a pthread mutex. Saturating addition of
-// non-negative values is order-free, so the merge order does not change a bit.
-// Shading runs after every thread has been joined.
+// into a private buffer covering only its lights' reach, then adds that into the
+// shared buffer under a pthread mutex. The kernel's merge is a saturating
+// addition of non-negative values, which is order-free, so the order in which
+// threads arrive does not change a bit. Shading runs after every thread is joined.
 #include <algorithm>
 #include <chrono>
 
@@ -14,32 +14,29 @@ namespace raycaster::detail {
 
 Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     using clock = std::chrono::steady_clock;
-    const Box image = job.obstacles.bounds();
     const std::size_t count = job.lights.size();
     const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(job.max_threads), count);
 
     const auto t0 = clock::now();
-    Accumulator shared(image);
+    const auto shared = job.kernel.make_buffer(job.image);
     PthreadMutex mutex;
     std::vector<RenderStats> per_thread(threads);
     run_on_threads(threads, [&](std::size_t t) {
         const Range mine = split(count, threads, t);
         Box box;  // only the pixels these lights can reach
+        for (std::size_t i = mine.begin; i < mine.end; ++i) box = box.unite(job.kernel.reach(job.lights[i]));
+        const auto local = job.kernel.make_buffer(box);
         for (std::size_t i = mine.begin; i < mine.end; ++i) {
-            box = box.unite(job.prune ? job.lights[i].reach : image);
-        }
-        Accumulator local(box);
-        for (std::size_t i = mine.begin; i < mine.end; ++i) {
-            light_region(job.obstacles, job.lights[i], box, job.prune, local, per_thread[t]);
+            job.kernel.light(job.lights[i], box, *local, per_thread[t]);
         }
         PthreadMutex::Lock lock(mutex);
-        shared.add(local);
+        job.kernel.merge(*shared, *local);
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);
     const auto t1 = clock::now();
 
-    Image out(image.x1, image.y1);
-    shade_region(job.scene, job.obstacles, shared, image, out);
+    Image out(job.image.x1, job.image.y1);
+    job.kernel.shade(*shared, job.image, out);
     const auto t2 = clock::now();
     stats.threads = static_cast<int>(threads);
     stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();

@@ -7,13 +7,12 @@ namespace raycaster::detail {
 
 Image run_sequential(const RenderJob& job, RenderStats& stats) {
     using clock = std::chrono::steady_clock;
-    const Box image = job.obstacles.bounds();
     const auto t0 = clock::now();
-    Accumulator acc(image);
-    for (const PreparedLight& light : job.lights) light_region(job.obstacles, light, image, job.prune, acc, stats);
+    const auto buffer = job.kernel.make_buffer(job.image);
+    for (const PreparedLight& light : job.lights) job.kernel.light(light, job.image, *buffer, stats);
     const auto t1 = clock::now();
-    Image out(image.x1, image.y1);
-    shade_region(job.scene, job.obstacles, acc, image, out);
+    Image out(job.image.x1, job.image.y1);
+    job.kernel.shade(*buffer, job.image, out);
     const auto t2 = clock::now();
     stats.threads = 0;
     stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();
