@@ -53,7 +53,8 @@ add_library(raycaster STATIC
   src/engines/parallel_columns.cpp
   src/engines/parallel_lights.cpp
   src/engines/sequential.cpp
-  src/engines/threads.cpp)
+  src/engines/threads.cpp
+  src/visibility/course_map.cpp)
 add_library(raycaster::raycaster ALIAS raycaster)
 target_include_directories(raycaster
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

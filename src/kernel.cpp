@@ -1,25 +1,37 @@
 #include "kernel.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
+#include "visibility/course_map.hpp"
 
 namespace raycaster::detail {
 
 ObstacleMap::ObstacleMap(const Image& scene) : width_(scene.width()), height_(scene.height()) {
-    solid_.resize(scene.pixels().size());
+    flags_.resize(scene.pixels().size());
     table_.assign(static_cast<std::size_t>(width_ + 1) * static_cast<std::size_t>(height_ + 1), 0);
     const std::size_t stride = static_cast<std::size_t>(width_) + 1;
     for (int y = 0; y < height_; ++y) {
         std::uint32_t row = 0;
         for (int x = 0; x < width_; ++x) {
             const bool s = is_obstacle(scene.at(x, y));
-            solid_[index(x, y)] = s ? 1 : 0;
+            flags_[index(x, y)] = s ? kSolid : 0;
             row += s ? 1 : 0;
             table_[(y + 1) * stride + (x + 1)] = table_[y * stride + (x + 1)] + row;
         }
         count_ += row;
+    }
+    for (int y = 0; y < height_; ++y) {
+        for (int x = 0; x < width_; ++x) {
+            if (!solid_unchecked(x, y)) continue;
+            bool open_neighbour = false;
+            for (int dy = -1; dy <= 1 && !open_neighbour; ++dy) {
+                for (int dx = -1; dx <= 1 && !open_neighbour; ++dx) open_neighbour = !solid(x + dx, y + dy);
+            }
+            if (open_neighbour) flags_[index(x, y)] |= kBoundary;
+        }
     }
 }
 
@@ -76,7 +88,18 @@ void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer&
     const PixelLocation from = light.position;
     if (prune_ && prepared.max_d2 < 0) return;
     const Box box = region.intersect(reach(prepared));
+    if (box.empty()) return;
     const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
+
+    // With pruning, a light whose rays to this box meet no obstacle lights every
+    // open pixel; otherwise a shadow map decides most pixels without walking.
+    const Box span = box.unite(Box{from.x, from.y, from.x + 1, from.y + 1});
+    const bool clear = prune_ && obstacles_.clear(Box{span.x0 - 1, span.y0 - 1, span.x1 + 1, span.y1 + 1});
+    std::optional<CourseShadowMap> map;
+    if (prune_ && !clear) {
+        map.emplace(obstacles_, from, box);
+        stats.map_cells += map->cells();
+    }
 
     for (int y = box.y0; y < box.y1; ++y) {
         const std::int64_t dy = y - from.y;
@@ -102,15 +125,18 @@ void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer&
             if (to.adjacent_to(from)) {
                 ++stats.adjacent;
                 lit = true;
-            } else if (prune_ && obstacles_.clear(Box{std::min(x, from.x) - 1, std::min(y, from.y) - 1,
-                                                      std::max(x, from.x) + 2, std::max(y, from.y) + 2})) {
-                // The walk only tests cells within one pixel of the box spanned by
-                // L and P; none of them is solid, so it cannot be stopped.
+            } else if (clear) {
                 ++stats.clear_boxes;
                 lit = true;
             } else {
-                ++stats.walks;
-                lit = course_visible(from, to, solid, &stats.steps);
+                const Verdict verdict = map ? map->decide(to) : Verdict::unknown;
+                if (verdict == Verdict::unknown) {
+                    ++stats.walks;
+                    lit = course_visible(from, to, solid, &stats.steps);
+                } else {
+                    ++stats.map_decided;
+                    lit = verdict == Verdict::lit;
+                }
                 if (!lit) ++stats.shadowed;
             }
             if (lit) sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
@@ -137,6 +163,8 @@ void add_counts(RenderStats& a, const RenderStats& b) {
     a.walks += b.walks;
     a.steps += b.steps;
     a.shadowed += b.shadowed;
+    a.map_decided += b.map_decided;
+    a.map_cells += b.map_cells;
 }
 
 }  // namespace raycaster::detail

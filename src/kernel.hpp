@@ -44,9 +44,14 @@ public:
 
     // Cells outside the image are open (the walk never needs them; see walk.hpp).
     bool solid(int x, int y) const {
-        return x >= 0 && y >= 0 && x < width_ && y < height_ && solid_[index(x, y)] != 0;
+        return x >= 0 && y >= 0 && x < width_ && y < height_ && (flags_[index(x, y)] & kSolid) != 0;
     }
-    bool solid_unchecked(int x, int y) const { return solid_[index(x, y)] != 0; }
+    bool solid_unchecked(int x, int y) const { return (flags_[index(x, y)] & kSolid) != 0; }
+    // A solid cell with at least one open 8-neighbour (cells outside the image are
+    // open): the only kind of cell a ray through open space can meet first.
+    bool boundary(int x, int y) const {
+        return x >= 0 && y >= 0 && x < width_ && y < height_ && (flags_[index(x, y)] & kBoundary) != 0;
+    }
 
     // True when no obstacle lies in `box` clipped to the image.
     bool clear(Box box) const;
@@ -64,7 +69,9 @@ private:
     int width_;
     int height_;
     std::uint64_t count_ = 0;
-    std::vector<std::uint8_t> solid_;
+    static constexpr std::uint8_t kSolid = 1;
+    static constexpr std::uint8_t kBoundary = 2;
+    std::vector<std::uint8_t> flags_;  // kSolid | kBoundary per pixel
     std::vector<std::uint32_t> table_;  // (width + 1) x (height + 1) prefix sums
 };
 

@@ -62,10 +62,12 @@ struct RenderStats {
     std::uint64_t culled_by_radius = 0;  // pairs whose contribution truncates to 0
     std::uint64_t saturated = 0;         // pairs skipped because the pixel was already white
     std::uint64_t adjacent = 0;          // pairs lit because P is within one pixel of L
-    std::uint64_t clear_boxes = 0;       // pairs lit because no obstacle lies near their segment
-    std::uint64_t walks = 0;             // course walks performed
+    std::uint64_t clear_boxes = 0;       // pairs lit because no obstacle lies between light and region
+    std::uint64_t map_decided = 0;       // pairs decided by the light's shadow map, without a walk
+    std::uint64_t walks = 0;             // course walks performed (the map's "unknown" fallbacks)
     std::uint64_t steps = 0;             // steps taken by those walks
-    std::uint64_t shadowed = 0;          // walks that met an obstacle
+    std::uint64_t shadowed = 0;          // pairs found in shadow (by map or walk)
+    std::uint64_t map_cells = 0;         // obstacle cells entered into shadow maps
     int threads = 0;                     // threads the engine started (0 for sequential)
     double prepare_seconds = 0;          // building the obstacle tables
     double light_seconds = 0;            // accumulating light (including any merge)

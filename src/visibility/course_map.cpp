@@ -1,0 +1,114 @@
+#include "visibility/course_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+namespace raycaster::detail {
+namespace {
+
+// Slack for the floating-point angle parameter (exact to ~1e-16) and distances:
+// a decision closer than this to a boundary is left to the walk.
+constexpr double kAngleMargin = 1e-9;
+constexpr double kDistanceSlack = 1e-9;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+int quadrant_index(int sx, int sy) { return (sx < 0 ? 1 : 0) + (sy < 0 ? 2 : 0); }
+
+}  // namespace
+
+CourseShadowMap::CourseShadowMap(const ObstacleMap& obstacles, PixelLocation light, Box receivers)
+    : obstacles_(obstacles), light_(light) {
+    const Box targets = receivers.intersect(obstacles.bounds());
+    if (targets.empty()) return;
+    // Rays to these receivers only pass through cells in the box spanned by the
+    // light and the receivers, grown by one.
+    const Box cells =
+        targets.unite(Box{light.x, light.y, light.x + 1, light.y + 1})
+            .intersect(obstacles.bounds());
+    const Box search{cells.x0 - 1, cells.y0 - 1, cells.x1 + 1, cells.y1 + 1};
+    const Box area = search.intersect(obstacles.bounds());
+    const int reach = std::max({light.x - area.x0, area.x1 - light.x, light.y - area.y0, area.y1 - light.y});
+    bins_ = std::max(64, 8 * reach);
+    for (Quadrant& q : quadrants_) {
+        q.first_touch2.assign(static_cast<std::size_t>(bins_), kInfinity);
+        q.blocked2.assign(static_cast<std::size_t>(bins_), kInfinity);
+    }
+    for (int y = area.y0; y < area.y1; ++y) {
+        for (int x = area.x0; x < area.x1; ++x) {
+            if (obstacles.boundary(x, y) && !(x == light.x && y == light.y)) enter_cell(x, y);
+        }
+    }
+    // The light's own cell counts as open even when it is solid, so its solid
+    // neighbours may be the first obstacle a ray meets.
+    if (obstacles.solid(light.x, light.y)) {
+        for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int x = light.x + dx, y = light.y + dy;
+                if ((dx != 0 || dy != 0) && obstacles.solid(x, y) && !obstacles.boundary(x, y)) enter_cell(x, y);
+            }
+        }
+    }
+}
+
+void CourseShadowMap::enter_cell(int cx, int cy) {
+    ++cells_;
+    const double n = bins_;
+    for (int sx : {1, -1}) {
+        for (int sy : {1, -1}) {
+            // Local coordinates: the quadrant's apex A at the origin, the quadrant's
+            // rays going into u > 0, v > 0.
+            const int ax = light_.x + (sx < 0 ? 1 : 0);
+            const int ay = light_.y + (sy < 0 ? 1 : 0);
+            const int u0 = sx > 0 ? cx - ax : ax - (cx + 1);
+            const int v0 = sy > 0 ? cy - ay : ay - (cy + 1);
+            const int u1 = u0 + 1, v1 = v0 + 1;
+            if (u1 <= 0 || v1 <= 0) continue;  // the cell does not reach into this quadrant
+            const double uc = std::max(u0, 0), vc = std::max(v0, 0);
+            // The angle parameter t = v / (u + v) grows with v and falls with u, so
+            // the clipped square spans [t(u1, vc), t(uc, v1)].
+            const double tmin = vc / (u1 + vc);
+            const double tmax = v1 / (uc + v1);
+            const double near2 = uc * uc + vc * vc;
+            const double far2 = static_cast<double>(u1) * u1 + static_cast<double>(v1) * v1;
+            Quadrant& q = quadrants_[quadrant_index(sx, sy)];
+
+            const int t0 = std::max(0, static_cast<int>(std::floor((tmin - kAngleMargin) * n)));
+            const int t1 = std::min(bins_ - 1, static_cast<int>(std::floor((tmax + kAngleMargin) * n)));
+            for (int b = t0; b <= t1; ++b) q.first_touch2[b] = std::min(q.first_touch2[b], near2);
+
+            const int b0 = std::max(0, static_cast<int>(std::ceil((tmin + kAngleMargin) * n)));
+            const int b1 = std::min(bins_, static_cast<int>(std::floor((tmax - kAngleMargin) * n)));
+            for (int b = b0; b < b1; ++b) q.blocked2[b] = std::min(q.blocked2[b], far2);
+        }
+    }
+}
+
+Verdict CourseShadowMap::decide(PixelLocation p) const {
+    const int dx = p.x - light_.x;
+    const int dy = p.y - light_.y;
+    if (dx == 0 || dy == 0) {
+        // The straight run of cells strictly between L and P's 3x3 block.
+        Box run;
+        if (dx == 0) {
+            run = dy > 0 ? Box{p.x, light_.y + 1, p.x + 1, p.y - 1} : Box{p.x, p.y + 2, p.x + 1, light_.y};
+        } else {
+            run = dx > 0 ? Box{light_.x + 1, p.y, p.x - 1, p.y + 1} : Box{p.x + 2, p.y, light_.x, p.y + 1};
+        }
+        return obstacles_.clear(run) ? Verdict::lit : Verdict::shadowed;
+    }
+    if (bins_ == 0) return Verdict::unknown;
+    const double u = std::abs(dx), v = std::abs(dy);
+    const double m = std::max(u, v);
+    const double len2 = u * u + v * v;
+    const double entry = 1.0 - 1.0 / m;
+    const double entry2 = len2 * entry * entry;  // squared distance from A to where the ray enters R
+    const int b = std::min(bins_ - 1, static_cast<int>(v / (u + v) * bins_));
+    const Quadrant& q = quadrants_[quadrant_index(dx, dy)];
+    if (entry2 * (1 + kDistanceSlack) + kDistanceSlack < q.first_touch2[b]) return Verdict::lit;
+    if (q.blocked2[b] * (1 + kDistanceSlack) + kDistanceSlack < entry2) return Verdict::shadowed;
+    return Verdict::unknown;
+}
+
+}  // namespace raycaster::detail
