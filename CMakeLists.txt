@@ -65,6 +65,8 @@ if(RAYCASTER_NATIVE)
 endif()
 target_link_libraries(raycaster PUBLIC Threads::Threads PRIVATE nlohmann_json::nlohmann_json PkgConfig::STB)
 set_target_properties(raycaster PROPERTIES EXPORT_NAME raycaster)
+# Consumers of the installed package need C++20 for the public headers too.
+target_compile_features(raycaster PUBLIC cxx_std_20)
 
 # The CLI and the timing harness.
 add_subdirectory(src/apps)

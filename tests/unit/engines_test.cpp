@@ -1,0 +1,347 @@
+// The engines agree with each other and with a straightforward re-implementation
+// of the model written here from the rules of issue 2 (not from the library's
+// kernel): a few thousand small random scenes, every engine, several thread
+// counts, with and without pruning. Also: the argument checks of render() and
+// small renders worked out by hand.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "raycaster/render.hpp"
+#include "test_support.hpp"
+
+namespace raycaster {
+namespace {
+
+// ---- The model, written out plainly from the rules ------------------------------
+
+namespace model {
+
+bool solid(const Image& scene, int x, int y) {  // rule 1
+    const Color c = scene.at(x, y);
+    return c.r + c.g + c.b < 10;
+}
+
+bool near(int ax, int ay, int bx, int by) { return std::abs(ax - bx) <= 1 && std::abs(ay - by) <= 1; }
+
+double round_half_away(double v) { return v < 0 ? -std::floor(-v + 0.5) : std::floor(v + 0.5); }
+
+// Rule 8 with rules 6 and 7 written inline.
+bool sees(const Image& scene, int lx, int ly, int px, int py) {
+    if (near(lx, ly, px, py)) return true;
+    const double eps = 1e-8;
+    double dx, dy;  // rule 6
+    if (lx == px) {
+        dx = 0;
+        dy = py < ly ? -1 : 1;
+    } else if (ly == py) {
+        dx = px < lx ? -1 : 1;
+        dy = 0;
+    } else {
+        const double t = std::atan2((py + 0.5) - (ly + 0.5), (px + 0.5) - (lx + 0.5));
+        dx = std::cos(t);
+        dy = std::sin(t);
+    }
+    double x = lx, y = ly;
+    for (int guard = 0; guard < 1000; ++guard) {
+        // Rule 7, a-f.
+        const int sx = dx < 0 ? -1 : 1;
+        const int sy = dy < 0 ? -1 : 1;
+        const double ax = std::fabs(x - round_half_away(x)) < eps ? x + sx * 2 * eps : x;
+        const double ay = std::fabs(y - round_half_away(y)) < eps ? y + sy * 2 * eps : y;
+        const int bx = static_cast<int>(dx < 0 ? std::floor(ax) : std::ceil(ax));
+        const int by = static_cast<int>(dy < 0 ? std::floor(ay) : std::ceil(ay));
+        const double gx = bx - ax, gy = by - ay;
+        int cx, cy;
+        if (std::fabs(dx) < eps) {
+            y = by;
+            cx = static_cast<int>(std::trunc(x));
+            cy = by;
+        } else if (std::fabs(dy) < eps) {
+            x = bx;
+            cx = bx;
+            cy = static_cast<int>(std::trunc(y));
+        } else if (std::fabs(gx / dx) < std::fabs(gy / dy)) {
+            x = bx;
+            y += dy * std::fabs(gx / dx);
+            cx = bx;
+            if (std::fabs(y - round_half_away(y)) < 8 * eps) {
+                y = by;
+                cy = by;
+            } else {
+                cy = by - sy;
+            }
+        } else {
+            x += dx * std::fabs(gy / dy);
+            y = by;
+            cy = by;
+            if (std::fabs(x - round_half_away(x)) < 8 * eps) {
+                x = bx;
+                cx = bx;
+            } else {
+                cx = bx - sx;
+            }
+        }
+        if (near(cx, cy, px, py)) return true;
+        // Cells outside the scene are open; the walk stays in the box of L and P anyway.
+        if (cx >= 0 && cy >= 0 && cx < scene.width() && cy < scene.height() && solid(scene, cx, cy)) return false;
+    }
+    ADD_FAILURE() << "model walk from (" << lx << ", " << ly << ") to (" << px << ", " << py << ") ran away";
+    return false;
+}
+
+Image render(const Image& scene, const std::vector<Light>& lights) {
+    Image out(scene.width(), scene.height());
+    for (int py = 0; py < scene.height(); ++py) {
+        for (int px = 0; px < scene.width(); ++px) {
+            if (solid(scene, px, py)) continue;  // rule 5: black
+            int sum[3] = {0, 0, 0};
+            for (const Light& l : lights) {
+                if (!sees(scene, l.position.x, l.position.y, px, py)) continue;
+                const std::int64_t ddx = px - l.position.x, ddy = py - l.position.y;
+                const std::int64_t d2 = ddx * ddx + ddy * ddy;  // rule 2
+                const float k = static_cast<float>(std::exp(-static_cast<double>(d2) / l.strength));
+                const std::uint8_t c[3] = {l.color.r, l.color.g, l.color.b};
+                for (int ch = 0; ch < 3; ++ch) {
+                    float v = static_cast<float>(c[ch]) * k;
+                    if (v > 255.0f) v = 255.0f;
+                    sum[ch] = std::min(sum[ch] + static_cast<int>(static_cast<std::uint8_t>(v)), 255);  // rule 3
+                }
+            }
+            const Color s = scene.at(px, py);
+            const std::uint8_t sc[3] = {s.r, s.g, s.b};
+            std::uint8_t o[3];
+            for (int ch = 0; ch < 3; ++ch) {  // rule 4, one float operation at a time
+                float v = static_cast<float>(sum[ch]) / 255.0f;
+                v = v * static_cast<float>(sc[ch]);
+                v = v / 255.0f;
+                if (v < 0.0f) v = 0.0f;
+                if (v > 1.0f) v = 1.0f;
+                const float scaled = 255.0f * v;
+                o[ch] = static_cast<std::uint8_t>(scaled);
+            }
+            out.at(px, py) = {o[0], o[1], o[2]};
+        }
+    }
+    return out;
+}
+
+}  // namespace model
+
+// ---- Random scenes -----------------------------------------------------------------
+
+struct Scene {
+    Image image;
+    std::vector<Light> lights;
+    std::string name;
+};
+
+Scene random_scene(std::mt19937& rng, int index) {
+    std::uniform_int_distribution<int> size(1, 24), byte(0, 255), low(0, 5), lights_n(0, 6), mode(0, 3);
+    std::uniform_real_distribution<double> unit(0.0, 1.0), log_strength(std::log(0.25), std::log(1e5));
+    const int w = size(rng), h = size(rng);
+    const double density = unit(rng) * 0.6;
+    Image image(w, h);
+    for (Color& c : image.pixels()) {
+        if (unit(rng) < density) {
+            // Solid: mostly black, sometimes dark colours just under the threshold.
+            c = unit(rng) < 0.5 ? kBlack : Color{static_cast<std::uint8_t>(low(rng)), static_cast<std::uint8_t>(low(rng)),
+                                                 static_cast<std::uint8_t>(low(rng) % 4)};
+        } else {
+            switch (mode(rng)) {
+                case 0: c = kWhite; break;
+                case 1: c = Color{4, 3, 3}; break;  // sum 10: the darkest open colour
+                default:
+                    c = Color{static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng)),
+                              static_cast<std::uint8_t>(byte(rng))};
+                    if (is_obstacle(c)) c.r = 10;
+            }
+        }
+    }
+    std::vector<Light> lights(static_cast<std::size_t>(lights_n(rng)));
+    std::uniform_int_distribution<int> lx(0, w - 1), ly(0, h - 1);
+    for (Light& l : lights) {
+        l.position = {lx(rng), ly(rng)};  // may land on a solid pixel: allowed
+        l.color = {static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng)),
+                   static_cast<std::uint8_t>(byte(rng))};
+        if (unit(rng) < 0.2) l.color = kWhite;
+        l.strength = std::exp(log_strength(rng));
+    }
+    std::string name = "scene " + std::to_string(index) + " (" + std::to_string(w) + "x" + std::to_string(h) +
+                       ", " + std::to_string(lights.size()) + " lights)";
+    return {std::move(image), std::move(lights), std::move(name)};
+}
+
+TEST(EngineAgreement, RandomScenesAllEnginesMatchTheModel) {
+    std::mt19937 rng(20261212);
+    constexpr int kScenes = 2500;
+    int lit_pixels = 0;  // so that the test cannot pass on all-black images alone
+    for (int n = 0; n < kScenes; ++n) {
+        const Scene s = random_scene(rng, n);
+        SCOPED_TRACE(s.name);
+        const Image expected = model::render(s.image, s.lights);
+        for (const Color c : expected.pixels()) lit_pixels += c != kBlack;
+
+        ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::sequential, 1, true})))
+            << "sequential, prune";
+        ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::sequential, 1, false})))
+            << "sequential, no prune";
+        // Thread counts 1, 2, 3, 7 and more than both the lights and the columns.
+        // Every tenth scene runs them all; the others one each, in turn, so that
+        // every count meets hundreds of scenes and the sweep stays quick (starting
+        // threads, not rendering, is what costs time here).
+        const int many = std::max(static_cast<int>(s.lights.size()), s.image.width()) + 3;
+        const int counts[] = {1, 2, 3, 7, many};
+        for (int c = 0; c < 5; ++c) {
+            if (n % 10 != 0 && c != n % 5) continue;
+            const int threads = counts[c];
+            for (bool prune : {true, false}) {
+                ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::lights, threads, prune})))
+                    << "lights, " << threads << " threads, prune " << prune;
+                ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::columns, threads, prune})))
+                    << "columns, " << threads << " threads, prune " << prune;
+            }
+        }
+    }
+    EXPECT_GT(lit_pixels, 10000);
+}
+
+TEST(EngineAgreement, EntryPointsEqualRender) {
+    std::mt19937 rng(7);
+    for (int n = 0; n < 50; ++n) {
+        const Scene s = random_scene(rng, n);
+        SCOPED_TRACE(s.name);
+        const Image expected = render(s.image, s.lights);
+        EXPECT_TRUE(testing::same_image(expected, raycast_sequential(s.image, s.lights)));
+        EXPECT_TRUE(testing::same_image(expected, raycast_parallel_lights(s.image, s.lights, 3)));
+        EXPECT_TRUE(testing::same_image(expected, raycast_parallel_columns(s.image, s.lights, 3)));
+    }
+}
+
+// ---- Small renders by hand ---------------------------------------------------------
+
+TEST(HandRender, LightOnItsOwnPixelAndNeighbours) {
+    // 3 x 1 white scene, red light (255, 0, 0), strength 1, at (0, 0).
+    // (0,0): d^2 = 0, k = 1, contribution (255, 0, 0), shaded by white: (255, 0, 0).
+    // (1,0): d^2 = 1, k = float(exp(-1)) = 0.36787945, 255 k = 93.8 -> 93;
+    //        shade(93, 255) = 93: (93, 0, 0).
+    // (2,0): d^2 = 4, k = float(exp(-4)) = 0.0183156, 255 k = 4.67 -> 4: (4, 0, 0).
+    const Image scene(3, 1, kWhite);
+    const std::vector<Light> lights{{Color{255, 0, 0}, 1.0, {0, 0}}};
+    const Image expected(3, 1, std::vector<Color>{{255, 0, 0}, {93, 0, 0}, {4, 0, 0}});
+    for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
+        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {e, 2}))) << engine_name(e);
+    }
+}
+
+TEST(HandRender, LightOnAnObstacleIsBlackThereButLightsTheRest) {
+    // 3 x 1: (0,0) solid with the light on it, the rest white. Rule 5: (0,0) black.
+    // The light's own cell is never tested, so (1,0) and (2,0) get (93,..) and (4,..)
+    // from a white light of strength 1 as above, per channel.
+    Image scene(3, 1, kWhite);
+    scene.at(0, 0) = kBlack;
+    const std::vector<Light> lights{{kWhite, 1.0, {0, 0}}};
+    const Image expected(3, 1, std::vector<Color>{kBlack, {93, 93, 93}, {4, 4, 4}});
+    for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
+        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {e, 3}))) << engine_name(e);
+    }
+}
+
+TEST(HandRender, WallTwoAwayShadowsAndSceneColourShades) {
+    // 5 x 1: light (0,0), white, strength 1e5; (1,0) solid. Pixel (2,0) is next to
+    // the wall: its walk enters (1,0), which is in (2,0)'s 3x3 block: lit.
+    // Pixel (3,0): the walk enters (1,0) first, two away from (3,0), solid: shadow.
+    // (0,0): k = 1, 255, shaded by scene (255, 128, 0) -> (255, 128, 0).
+    // (2,0): d^2 = 4, exp(-4e-5) = 0.99996, 255 k = 254.99 -> 254 each channel;
+    //        scene (100, 255, 255): floor(254 * 100 / 255) = 99, floor(254 * 255 / 255)
+    //        = 254 (rule 4 equals floor(i s / 255): see color_test): (99, 254, 254).
+    // (3,0), (4,0): shadow: 0 light -> (0, 0, 0).
+    Image scene(5, 1, kWhite);
+    scene.at(0, 0) = {255, 128, 0};
+    scene.at(1, 0) = kBlack;
+    scene.at(2, 0) = {100, 255, 255};
+    const std::vector<Light> lights{{kWhite, 1e5, {0, 0}}};
+    const Image expected(5, 1, std::vector<Color>{{255, 128, 0}, kBlack, {99, 254, 254}, kBlack, kBlack});
+    for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
+        for (bool prune : {true, false}) {
+            EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {e, 2, prune})))
+                << engine_name(e) << " prune " << prune;
+        }
+    }
+}
+
+TEST(HandRender, TwoLightsSaturate) {
+    // 1 x 1 white, two lights on it: (200, 10, 0) and (100, 20, 255), k = 1 each:
+    // sum (255, 30, 255), shaded by white: (255, 30, 255).
+    const Image scene(1, 1, kWhite);
+    const std::vector<Light> lights{{Color{200, 10, 0}, 1.0, {0, 0}}, {Color{100, 20, 255}, 1.0, {0, 0}}};
+    for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
+        EXPECT_EQ(render(scene, lights, {e, 2}).at(0, 0), (Color{255, 30, 255})) << engine_name(e);
+    }
+}
+
+// ---- Arguments ------------------------------------------------------------------
+
+TEST(RenderArguments, ThreadCountBelowOneThrowsNamingTheValue) {
+    const Image scene(4, 4, kWhite);
+    const std::vector<Light> lights{{kWhite, 10.0, {1, 1}}};
+    for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
+        for (int bad : {0, -1, -37}) {
+            try {
+                render(scene, lights, {e, bad});
+                ADD_FAILURE() << engine_name(e) << " accepted max_threads " << bad;
+            } catch (const std::invalid_argument& ex) {
+                EXPECT_NE(std::string(ex.what()).find(std::to_string(bad)), std::string::npos) << ex.what();
+                EXPECT_NE(std::string(ex.what()).find("max_threads"), std::string::npos) << ex.what();
+            }
+        }
+    }
+    EXPECT_THROW(raycast_parallel_lights(scene, lights, 0), std::invalid_argument);
+    EXPECT_THROW(raycast_parallel_columns(scene, lights, -2), std::invalid_argument);
+}
+
+TEST(RenderArguments, EmptyImageThrows) {
+    const std::vector<Light> none;
+    for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
+        EXPECT_THROW(render(Image(), none, {e, 2}), std::invalid_argument) << engine_name(e);
+        EXPECT_THROW(render(Image(0, 5), none, {e, 2}), std::invalid_argument) << engine_name(e);
+        EXPECT_THROW(render(Image(5, 0), none, {e, 2}), std::invalid_argument) << engine_name(e);
+    }
+}
+
+TEST(RenderArguments, ZeroLightsGiveAllBlack) {
+    Image scene(7, 3, kWhite);
+    scene.at(2, 1) = {10, 200, 30};
+    const Image black(7, 3, kBlack);
+    for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
+        for (int threads : {1, 4, 20}) {
+            EXPECT_TRUE(testing::same_image(black, render(scene, {}, {e, threads})))
+                << engine_name(e) << ", " << threads << " threads";
+        }
+    }
+}
+
+TEST(RenderArguments, StatsCountThreads) {
+    // The lights engine starts min(max_threads, lights), the columns engine
+    // min(max_threads, width), the sequential engine none.
+    const Image scene(5, 2, kWhite);
+    const std::vector<Light> lights{{kWhite, 10.0, {1, 1}}, {kWhite, 10.0, {3, 0}}};
+    RenderStats stats;
+    render(scene, lights, {Engine::lights, 8}, &stats);
+    EXPECT_EQ(stats.threads, 2);
+    render(scene, lights, {Engine::columns, 8}, &stats);
+    EXPECT_EQ(stats.threads, 5);
+    render(scene, lights, {Engine::columns, 3}, &stats);
+    EXPECT_EQ(stats.threads, 3);
+    render(scene, lights, {Engine::sequential, 8}, &stats);
+    EXPECT_EQ(stats.threads, 0);
+}
+
+}  // namespace
+}  // namespace raycaster
