@@ -1,44 +1,89 @@
 #include "kernel.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
+#include "engines/spans.hpp"
 #include "visibility/course_map.hpp"
 
 namespace raycaster::detail {
 
-ObstacleMap::ObstacleMap(const Image& scene) : width_(scene.width()), height_(scene.height()) {
+ObstacleMap::ObstacleMap(const Image& scene, Tables tables) : width_(scene.width()), height_(scene.height()) {
     flags_.resize(scene.pixels().size());
-    table_.assign(static_cast<std::size_t>(width_ + 1) * static_cast<std::size_t>(height_ + 1), 0);
-    const std::size_t stride = static_cast<std::size_t>(width_) + 1;
+    mark_solid(scene, bounds());
+    mark_boundary(bounds());
+    if (tables == Tables::with_summed_area) build_summed_area();
+}
+
+ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active)
+    : width_(scene.width()), height_(scene.height()) {
+    flags_.resize(scene.pixels().size());
+    // Boundary flags need the solidity of their neighbours: mark one pixel wider.
+    std::vector<Box> wide = active, wider = active;
+    for (Box& b : wide) b = Box{b.x0 - 1, b.y0 - 1, b.x1 + 1, b.y1 + 1};
+    for (Box& b : wider) b = Box{b.x0 - 2, b.y0 - 2, b.x1 + 2, b.y1 + 2};
+    for_each_covered_run(wider, bounds(), [&](Box run) { mark_solid(scene, run); });
+    for_each_covered_run(wide, bounds(), [&](Box run) { mark_boundary(run); });
+}
+
+void ObstacleMap::mark_solid(const Image& scene, Box run) {
+    for (int y = run.y0; y < run.y1; ++y) {
+        const Color* px = scene.pixels().data() + index(run.x0, y);
+        std::uint8_t* f = flags_.data() + index(run.x0, y);
+        const int n = run.x1 - run.x0;
+        for (int x = 0; x < n; ++x) {
+            const bool s = is_obstacle(px[x]);
+            f[x] = s ? kSolid : 0;
+            count_ += s ? 1 : 0;
+        }
+    }
+}
+
+void ObstacleMap::mark_boundary(Box run) {
+    if (count_ == 0) return;
+    for (int y = run.y0; y < run.y1; ++y) {
+        for (int x = run.x0; x < run.x1; ++x) {
+            if (!solid_unchecked(x, y)) continue;
+            // Open when outside the image, or not solid.
+            const bool open_neighbour = !solid(x - 1, y - 1) || !solid(x, y - 1) || !solid(x + 1, y - 1) ||
+                                        !solid(x - 1, y) || !solid(x + 1, y) || !solid(x - 1, y + 1) ||
+                                        !solid(x, y + 1) || !solid(x + 1, y + 1);
+            if (open_neighbour) flags_[index(x, y)] |= kBoundary;
+        }
+    }
+}
+
+void ObstacleMap::build_summed_area() {
+    const std::size_t w = static_cast<std::size_t>(width_);
+    table_.assign((w + 1) * (static_cast<std::size_t>(height_) + 1), 0);
     for (int y = 0; y < height_; ++y) {
         std::uint32_t row = 0;
-        for (int x = 0; x < width_; ++x) {
-            const bool s = is_obstacle(scene.at(x, y));
-            flags_[index(x, y)] = s ? kSolid : 0;
-            row += s ? 1 : 0;
-            table_[(y + 1) * stride + (x + 1)] = table_[y * stride + (x + 1)] + row;
-        }
-        count_ += row;
-    }
-    for (int y = 0; y < height_; ++y) {
-        for (int x = 0; x < width_; ++x) {
-            if (!solid_unchecked(x, y)) continue;
-            bool open_neighbour = false;
-            for (int dy = -1; dy <= 1 && !open_neighbour; ++dy) {
-                for (int dx = -1; dx <= 1 && !open_neighbour; ++dx) open_neighbour = !solid(x + dx, y + dy);
-            }
-            if (open_neighbour) flags_[index(x, y)] |= kBoundary;
+        const std::uint8_t* f = flags_.data() + static_cast<std::size_t>(y) * w;
+        const std::uint32_t* above = &table_[static_cast<std::size_t>(y) * (w + 1)];
+        std::uint32_t* here = &table_[static_cast<std::size_t>(y + 1) * (w + 1)];
+        for (std::size_t x = 0; x < w; ++x) {
+            row += f[x] & kSolid;
+            here[x + 1] = above[x + 1] + row;
         }
     }
 }
 
 bool ObstacleMap::clear(Box box) const {
     const Box b = box.intersect(bounds());
-    if (b.empty()) return true;
-    return sum_at(b.x1, b.y1) - sum_at(b.x0, b.y1) - sum_at(b.x1, b.y0) + sum_at(b.x0, b.y0) == 0;
+    if (b.empty() || count_ == 0) return true;
+    if (!table_.empty()) {
+        return sum_at(b.x1, b.y1) - sum_at(b.x0, b.y1) - sum_at(b.x1, b.y0) + sum_at(b.x0, b.y0) == 0;
+    }
+    for (int y = b.y0; y < b.y1; ++y) {
+        const std::uint8_t* f = flags_.data() + index(b.x0, y);
+        for (int x = 0; x < b.x1 - b.x0; ++x) {
+            if (f[x] & kSolid) return false;
+        }
+    }
+    return true;
 }
 
 PreparedLight prepare_light(const Light& light, Box image) {
@@ -144,11 +189,35 @@ void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer&
     }
 }
 
+namespace {
+
+// Rule 4 for every pair (illumination, scene value), indexed by i * 256 + s: built
+// with shade_channel itself, so a lookup is the rule, bit for bit.
+const std::uint8_t* shade_table() {
+    static const std::vector<std::uint8_t> table = [] {
+        std::vector<std::uint8_t> t(256 * 256);
+        for (int i = 0; i < 256; ++i)
+            for (int s = 0; s < 256; ++s)
+                t[static_cast<std::size_t>(i * 256 + s)] =
+                    shade_channel(static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(s));
+        return t;
+    }();
+    return table.data();
+}
+
+}  // namespace
+
 void CourseKernel::shade(const LightBuffer& buffer, Box region, Image& out) const {
     const auto& acc = static_cast<const CourseBuffer&>(buffer);
+    const std::uint8_t* table = shade_table();
     for (int y = region.y0; y < region.y1; ++y) {
         for (int x = region.x0; x < region.x1; ++x) {
-            out.at(x, y) = obstacles_.solid_unchecked(x, y) ? kBlack : raycaster::shade(acc.at(x, y), scene_.at(x, y));
+            if (obstacles_.solid_unchecked(x, y)) {
+                out.at(x, y) = kBlack;
+                continue;
+            }
+            const Color i = acc.at(x, y), s = scene_.at(x, y);
+            out.at(x, y) = {table[i.r * 256 + s.r], table[i.g * 256 + s.g], table[i.b * 256 + s.b]};
         }
     }
 }

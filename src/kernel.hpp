@@ -32,11 +32,22 @@ struct Box {
     }
 };
 
-// The scene's obstacles, looked up by the kernel: a solid mask and a summed-area
-// table of it, so that "is there any obstacle in this box" costs four reads.
+// The scene's obstacles, looked up by the kernels: a solid mask, the boundary
+// cells, and optionally a summed-area table, so that "is there any obstacle in
+// this box" costs four reads.
 class ObstacleMap {
 public:
-    explicit ObstacleMap(const Image& scene);
+    // Whether to build the summed-area table (4 bytes per pixel) that makes clear()
+    // O(1); without it clear() scans the box.
+    enum class Tables { with_summed_area, masks_only };
+
+    explicit ObstacleMap(const Image& scene, Tables tables = Tables::with_summed_area);
+
+    // Masks only, and only within `active` (and one pixel around it, for the
+    // boundary flags): the cost follows the lights' reach. Outside, cells read
+    // as open, and any() counts only the obstacles inside; callers must not ask
+    // about cells beyond the active boxes grown by one.
+    ObstacleMap(const Image& scene, const std::vector<Box>& active);
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -53,7 +64,8 @@ public:
         return x >= 0 && y >= 0 && x < width_ && y < height_ && (flags_[index(x, y)] & kBoundary) != 0;
     }
 
-    // True when no obstacle lies in `box` clipped to the image.
+    // True when no obstacle lies in `box` clipped to the image: O(1) with the
+    // summed-area table, O(area) without.
     bool clear(Box box) const;
     bool any() const { return count_ > 0; }
 
@@ -68,6 +80,10 @@ private:
 
     int width_;
     int height_;
+    void mark_solid(const Image& scene, Box run);
+    void mark_boundary(Box run);
+    void build_summed_area();
+
     std::uint64_t count_ = 0;
     static constexpr std::uint8_t kSolid = 1;
     static constexpr std::uint8_t kBoundary = 2;
@@ -146,6 +162,8 @@ public:
     // Adds `from` into `into` over their overlap. Order-free.
     virtual void merge(LightBuffer& into, const LightBuffer& from) const = 0;
     // Writes the final colour of every pixel of `region` (inside buf's box) to out.
+    // A pixel with nothing accumulated must come out black: engines skip shading
+    // pixels that no light reaches.
     virtual void shade(const LightBuffer& buf, Box region, Image& out) const = 0;
 };
 

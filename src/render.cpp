@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engines/engines.hpp"
+#include "kernel_modes.hpp"
 
 namespace raycaster {
 
@@ -71,18 +72,22 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     }
     validate_lights(lights, scene);
     if (!options.course_model()) {
-        // The accuracy modes (issue 4) plug in here as another Kernel.
-        throw std::invalid_argument("visibility '" + std::string(visibility_name(options.visibility)) +
-                                    "', shading '" + std::string(shading_name(options.shading)) + "', samples " +
-                                    std::to_string(options.samples) + ": only the course model is built");
+        // The accuracy modes (issue 4): another Kernel over the same engines.
+        return detail::render_modes(scene, lights, options, stats);
     }
 
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    const detail::ObstacleMap obstacles(scene);
     std::vector<detail::PreparedLight> prepared;
     prepared.reserve(lights.size());
-    for (const Light& light : lights) prepared.push_back(detail::prepare_light(light, obstacles.bounds()));
+    const detail::Box image{0, 0, scene.width(), scene.height()};
+    for (const Light& light : lights) prepared.push_back(detail::prepare_light(light, image));
+    // The course kernel reads obstacles only within the lights' reach (all of the
+    // image without pruning), and needs no summed-area table: its shadow maps
+    // answer the light's row and column from their own scans.
+    std::vector<detail::Box> active;
+    for (const detail::PreparedLight& p : prepared) active.push_back(options.prune ? p.reach : image);
+    const detail::ObstacleMap obstacles(scene, active);
     const double prepare_seconds = std::chrono::duration<double>(clock::now() - t0).count();
 
     RenderStats local;

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "engines/spans.hpp"
 #include "kernel.hpp"
 
 namespace raycaster::detail {
@@ -15,6 +16,21 @@ struct RenderJob {
     const std::vector<PreparedLight>& lights;
     int max_threads = 1;
 };
+
+// The pixels each light can reach, in the kernel's terms.
+inline std::vector<Box> reaches(const RenderJob& job) {
+    std::vector<Box> boxes;
+    boxes.reserve(job.lights.size());
+    for (const PreparedLight& light : job.lights) boxes.push_back(job.kernel.reach(light));
+    return boxes;
+}
+
+// Shades the pixels of `region` that some light reaches; the rest of `out` stays
+// black, which is what zero illumination shades to.
+inline void shade_reached(const RenderJob& job, const LightBuffer& buffer, const std::vector<Box>& boxes,
+                          Box region, Image& out) {
+    for_each_covered_run(boxes, region, [&](Box run) { job.kernel.shade(buffer, run, out); });
+}
 
 // `stats` receives the kernel counters, the thread count and the phase timings
 // of light accumulation and shading.

@@ -18,12 +18,13 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     const auto t0 = clock::now();
     Image out(job.image.x1, job.image.y1);
     std::vector<RenderStats> per_thread(threads);
+    const std::vector<Box> boxes = reaches(job);
     run_on_threads(threads, [&](std::size_t t) {
         const Range mine = split(width, threads, t);
         const Box columns{static_cast<int>(mine.begin), 0, static_cast<int>(mine.end), job.image.y1};
         const auto buffer = job.kernel.make_buffer(columns);
         for (const PreparedLight& light : job.lights) job.kernel.light(light, columns, *buffer, per_thread[t]);
-        job.kernel.shade(*buffer, columns, out);
+        shade_reached(job, *buffer, boxes, columns, out);
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);
     const auto t1 = clock::now();

@@ -36,7 +36,7 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     const auto t1 = clock::now();
 
     Image out(job.image.x1, job.image.y1);
-    job.kernel.shade(*shared, job.image, out);
+    shade_reached(job, *shared, reaches(job), job.image, out);
     const auto t2 = clock::now();
     stats.threads = static_cast<int>(threads);
     stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();

@@ -12,7 +12,7 @@ Image run_sequential(const RenderJob& job, RenderStats& stats) {
     for (const PreparedLight& light : job.lights) job.kernel.light(light, job.image, *buffer, stats);
     const auto t1 = clock::now();
     Image out(job.image.x1, job.image.y1);
-    job.kernel.shade(*buffer, job.image, out);
+    shade_reached(job, *buffer, reaches(job), job.image, out);
     const auto t2 = clock::now();
     stats.threads = 0;
     stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();

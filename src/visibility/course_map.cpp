@@ -23,12 +23,19 @@ CourseShadowMap::CourseShadowMap(const ObstacleMap& obstacles, PixelLocation lig
     const Box targets = receivers.intersect(obstacles.bounds());
     if (targets.empty()) return;
     // Rays to these receivers only pass through cells in the box spanned by the
-    // light and the receivers, grown by one.
-    const Box cells =
-        targets.unite(Box{light.x, light.y, light.x + 1, light.y + 1})
-            .intersect(obstacles.bounds());
-    const Box search{cells.x0 - 1, cells.y0 - 1, cells.x1 + 1, cells.y1 + 1};
-    const Box area = search.intersect(obstacles.bounds());
+    // light and the receivers, grown by one; nothing outside it is read.
+    const Box cells = targets.unite(Box{light.x, light.y, light.x + 1, light.y + 1});
+    const Box area = Box{cells.x0 - 1, cells.y0 - 1, cells.x1 + 1, cells.y1 + 1}.intersect(obstacles.bounds());
+
+    left_ = light.x - 1;
+    while (left_ >= area.x0 && !obstacles.solid_unchecked(left_, light.y)) --left_;
+    right_ = light.x + 1;
+    while (right_ < area.x1 && !obstacles.solid_unchecked(right_, light.y)) ++right_;
+    up_ = light.y - 1;
+    while (up_ >= area.y0 && !obstacles.solid_unchecked(light.x, up_)) --up_;
+    down_ = light.y + 1;
+    while (down_ < area.y1 && !obstacles.solid_unchecked(light.x, down_)) ++down_;
+
     const int reach = std::max({light.x - area.x0, area.x1 - light.x, light.y - area.y0, area.y1 - light.y});
     bins_ = std::max(64, 8 * reach);
     for (Quadrant& q : quadrants_) {
@@ -89,14 +96,15 @@ Verdict CourseShadowMap::decide(PixelLocation p) const {
     const int dx = p.x - light_.x;
     const int dy = p.y - light_.y;
     if (dx == 0 || dy == 0) {
-        // The straight run of cells strictly between L and P's 3x3 block.
-        Box run;
+        // The walk tests the straight run of cells from L's neighbour up to, not
+        // including, P's 3x3 block: e.g. x in [L.x + 1, P.x - 2] going right.
+        bool blocked;
         if (dx == 0) {
-            run = dy > 0 ? Box{p.x, light_.y + 1, p.x + 1, p.y - 1} : Box{p.x, p.y + 2, p.x + 1, light_.y};
+            blocked = dy > 0 ? down_ <= p.y - 2 : up_ >= p.y + 2;
         } else {
-            run = dx > 0 ? Box{light_.x + 1, p.y, p.x - 1, p.y + 1} : Box{p.x + 2, p.y, light_.x, p.y + 1};
+            blocked = dx > 0 ? right_ <= p.x - 2 : left_ >= p.x + 2;
         }
-        return obstacles_.clear(run) ? Verdict::lit : Verdict::shadowed;
+        return blocked ? Verdict::shadowed : Verdict::lit;
     }
     if (bins_ == 0) return Verdict::unknown;
     const double u = std::abs(dx), v = std::abs(dy);

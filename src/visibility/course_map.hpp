@@ -39,11 +39,12 @@ enum class Verdict : std::uint8_t { lit, shadowed, unknown };
 class CourseShadowMap {
 public:
     // A map for rays from `light` to the pixels of `receivers` (clipped to the
-    // image). `light` must lie in the image.
+    // image). `light` must lie in the image. Reads obstacles only in the box
+    // spanned by the light and the receivers, grown by one pixel.
     CourseShadowMap(const ObstacleMap& obstacles, PixelLocation light, Box receivers);
 
-    // The course walk's verdict for pixel p (in the image, not adjacent to the
-    // light), or Verdict::unknown when only the walk can tell.
+    // The course walk's verdict for pixel p (one of the receivers, not adjacent
+    // to the light), or Verdict::unknown when only the walk can tell.
     Verdict decide(PixelLocation p) const;
 
     // Obstacle cells entered into the map (for statistics).
@@ -62,6 +63,9 @@ private:
     int bins_ = 0;
     Quadrant quadrants_[4];  // index: (dx < 0) + 2 * (dy < 0)
     std::uint64_t cells_ = 0;
+    // The nearest solid cell on each side of L along its row and column (L itself
+    // excluded), or a sentinel beyond the image.
+    int left_ = 0, right_ = 0, up_ = 0, down_ = 0;
 };
 
 }  // namespace raycaster::detail
