@@ -1,0 +1,612 @@
+"""Plots and the write-up of a timing study.
+
+usage: /usr/bin/python3 tools/plot_study.py --csv-dir DIR [--out DIR] [--no-pdf]
+
+Reads the CSVs tools/study wrote (threads, size, lights, density, cluster,
+peers, peers42, sum; any may be missing) and writes:
+  time_vs_threads.png, time_vs_size.png, time_vs_lights.png, time_vs_density.png
+      the three required plots (and density), each overlaying the three engines:
+      median with the min-max spread of the repetitions;
+  speedup.png     speedup and parallel efficiency against threads;
+  cluster.png     spread against clustered lights (load balance);
+  peers.png       the course renderer against the naive walk and libtcod;
+  sum_lab.png     Task 0, the pthread array sum;
+  raycast_writeup.pdf  three pages: Implementation, Experimental setup, Results,
+      Analysis. Every number in its text is computed here from the CSVs.
+Run it with Debian's python (/usr/bin/python3), which sees python3-matplotlib.
+"""
+
+import argparse
+import os
+import sys
+import textwrap
+
+import study_data as sd
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_pdf import PdfPages
+except ImportError:
+    sys.stderr.write("plot_study: matplotlib is missing: install the Debian package python3-matplotlib "
+                     "(sudo apt-get install python3-matplotlib) and run this with /usr/bin/python3\n")
+    sys.exit(2)
+
+ENGINES = ("sequential", "lights", "columns")
+COLOURS = {"sequential": "#333333", "lights": "#d95f02", "columns": "#1b9e77", "naive": "#7570b3",
+           "libtcod": "#e7298a"}
+LABELS = {"sequential": "sequential", "lights": "light-parallel", "columns": "column-parallel",
+          "naive": "naive walk (prune off)", "libtcod": "libtcod FOV_SHADOW"}
+
+
+def fmt_s(seconds):
+    """A duration with a sensible unit."""
+    if seconds >= 1:
+        return f"{seconds:.2f} s"
+    if seconds >= 1e-3:
+        return f"{seconds * 1e3:.1f} ms"
+    return f"{seconds * 1e6:.0f} us"
+
+
+def fmt_x(ratio):
+    return f"{ratio:.2f}x" if ratio < 10 else f"{ratio:.0f}x"
+
+
+def describe_config(table):
+    r = table.rows[0]
+    return (f"{int(r['width'])}x{int(r['height'])}, {int(r['lights'])} lights, density {r['density']:g}, "
+            f"strength {r['strength']:g}")
+
+
+# ---------------------------------------------------------------- drawing
+
+
+def band(ax, xs, stats, colour, label, marker="o", linestyle="-"):
+    med = [s.median for s in stats]
+    ax.plot(xs, med, marker=marker, linestyle=linestyle, color=colour, label=label, markersize=4)
+    ax.fill_between(xs, [s.min for s in stats], [s.max for s in stats], color=colour, alpha=0.18, linewidth=0)
+
+
+def flat(ax, xs, s, colour, label, linestyle="--"):
+    ax.plot([xs[0], xs[-1]], [s.median] * 2, linestyle=linestyle, color=colour, label=label)
+    ax.fill_between([xs[0], xs[-1]], [s.min] * 2, [s.max] * 2, color=colour, alpha=0.12, linewidth=0)
+
+
+def draw_threads(ax, t):
+    xs_all = sorted({r["threads"] for r in t.rows if r["engine"] != "sequential"})
+    seq = sd.stat(sd.engine_rows(t, "sequential"))
+    flat(ax, xs_all, seq, COLOURS["sequential"], "sequential (1 thread)")
+    for e in ("lights", "columns"):
+        pts = sd.series(sd.engine_rows(t, e), "threads")
+        band(ax, [x for x, _ in pts], [s for _, s in pts], COLOURS[e], LABELS[e])
+    naive = t.select(renderer="naive")
+    if naive:
+        flat(ax, xs_all, sd.stat(naive), COLOURS["naive"], "naive walk (1 thread)", linestyle=":")
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xticks(xs_all)
+    ax.set_xticklabels([f"{int(x)}" for x in xs_all])
+    ax.set_xlabel("threads")
+    ax.set_ylabel("render time (s, log)")
+    ax.set_title(f"Time against threads ({describe_config(t)})", fontsize=9)
+
+
+def draw_engines_against(ax, t, key, xlabel, title, logx=True):
+    for e in ENGINES:
+        pts = sd.series(sd.engine_rows(t, e), key)
+        if pts:
+            band(ax, [x for x, _ in pts], [s for _, s in pts], COLOURS[e], LABELS[e])
+    if logx:
+        ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("render time (s, log)")
+    ax.set_title(title, fontsize=9)
+
+
+def draw_size(ax, t):
+    for r in t.rows:
+        r["pixels"] = r["width"] * r["height"]
+    draw_engines_against(ax, t, "pixels", "image size (pixels, log)", "")
+    sizes = sorted({(int(r["width"]), int(r["height"])) for r in t.rows})
+    ax.set_xticks([w * h for w, h in sizes])
+    ax.set_xticklabels([f"{w}x{h}" for w, h in sizes], fontsize=6)
+    ax.minorticks_off()
+    r = t.rows[0]
+    ax.set_title(f"Time against image size ({int(r['lights'])} lights, density {r['density']:g}, "
+                 f"{int(max(x['threads'] for x in t.rows))} threads)", fontsize=9)
+
+
+def draw_lights(ax, t):
+    draw_engines_against(ax, t, "lights", "lights (log)", "")
+    xs = sorted({r["lights"] for r in t.rows})
+    ax.set_xscale("log", base=2)
+    ax.set_xticks(xs)
+    ax.set_xticklabels([f"{int(x)}" for x in xs])
+    r = t.rows[0]
+    ax.set_title(f"Time against light count ({int(r['width'])}x{int(r['height'])}, density {r['density']:g}, "
+                 f"{int(max(x['threads'] for x in t.rows))} threads)", fontsize=9)
+
+
+def draw_density(ax, t):
+    draw_engines_against(ax, t, "density", "obstacle density (fraction of pixels)", "", logx=False)
+    r = t.rows[0]
+    ax.set_title(f"Time against obstacle density ({int(r['width'])}x{int(r['height'])}, {int(r['lights'])} "
+                 f"lights, {int(max(x['threads'] for x in t.rows))} threads)", fontsize=9)
+
+
+def speedups(t):
+    """{engine: [(threads, speedup, efficiency)]} from medians, against the sequential median."""
+    seq = sd.stat(sd.engine_rows(t, "sequential")).median
+    out = {}
+    for e in ("lights", "columns"):
+        out[e] = [(x, seq / s.median, seq / s.median / x) for x, s in sd.series(sd.engine_rows(t, e), "threads")]
+    return out
+
+
+def draw_speedup(ax_s, ax_e, t, cores):
+    sp = speedups(t)
+    xs = sorted({x for e in sp for x, _, _ in sp[e]})
+    ax_s.plot(xs, [min(x, cores) for x in xs], "k:", label=f"ideal on {cores} cores")
+    ax_e.plot(xs, [min(x, cores) / x for x in xs], "k:", label=f"ideal on {cores} cores")
+    for e, pts in sp.items():
+        ax_s.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color=COLOURS[e], label=LABELS[e], markersize=4)
+        ax_e.plot([p[0] for p in pts], [p[2] for p in pts], "o-", color=COLOURS[e], label=LABELS[e], markersize=4)
+    for ax in (ax_s, ax_e):
+        ax.set_xscale("log", base=2)
+        ax.set_xticks(xs)
+        ax.set_xticklabels([f"{int(x)}" for x in xs])
+        ax.set_xlabel("threads")
+    ax_s.set_ylabel("speedup over sequential (median)")
+    ax_e.set_ylabel("parallel efficiency (speedup / threads)")
+    ax_s.set_title("Speedup", fontsize=9)
+    ax_e.set_title("Parallel efficiency", fontsize=9)
+
+
+def draw_cluster(ax, t):
+    layouts = ["assignment", "cluster"]
+    width = 0.25
+    for i, e in enumerate(ENGINES):
+        meds, los, his = [], [], []
+        for lay in layouts:
+            s = sd.stat(sd.engine_rows(t, e, layout=lay))
+            meds.append(s.median)
+            los.append(s.median - s.min)
+            his.append(s.max - s.median)
+        ax.bar([j + (i - 1) * width for j in range(len(layouts))], meds, width, yerr=[los, his],
+               color=COLOURS[e], label=LABELS[e], capsize=3)
+    ax.set_xticks(range(len(layouts)))
+    ax.set_xticklabels(["assignment layout (spread)", "clustered near the left edge"])
+    ax.set_ylabel("render time (s)")
+    r = t.rows[0]
+    ax.set_title(f"Load balance: spread against clustered lights ({int(r['width'])}x{int(r['height'])}, "
+                 f"{int(r['lights'])} lights, {int(max(x['threads'] for x in t.rows))} threads)", fontsize=9)
+
+
+def peer_summary(tables):
+    """[(scene, strength, {renderer: Stat}, libtcod differing fraction)]."""
+    out = []
+    for name in ("peers", "peers42"):
+        t = tables.get(name)
+        if not t:
+            continue
+        for scene in sorted({r["scene"] for r in t.rows}):
+            strength = t.select(scene=scene)[0]["strength"]
+            stats = {}
+            diff = None
+            for renderer in ("course", "naive", "libtcod"):
+                rows = t.select(scene=scene, renderer=renderer)
+                if rows:
+                    stats[renderer] = sd.stat(rows)
+                    if renderer == "libtcod":
+                        diff = rows[0]["differing_fraction"]
+            out.append((scene, strength, stats, diff))
+    return out
+
+
+def draw_peers(ax, tables):
+    summary = peer_summary(tables)
+    width = 0.27
+    labels = []
+    for j, (scene, strength, stats, _) in enumerate(summary):
+        labels.append(f"{scene.replace('.png', '')}\nstrength {strength:g}")
+        for i, renderer in enumerate(("course", "naive", "libtcod")):
+            if renderer in stats:
+                s = stats[renderer]
+                colour = COLOURS["sequential" if renderer == "course" else renderer]
+                label = "raycaster (course-exact, 1 thread)" if renderer == "course" else LABELS[renderer]
+                ax.bar(j + (i - 1) * width, s.median, width, color=colour, label=label if j == 0 or
+                       renderer not in summary[0][2] else None,
+                       yerr=[[s.median - s.min], [s.max - s.median]], capsize=2)
+    ax.set_yscale("log")
+    ax.set_xticks(range(len(labels)))
+    ax.set_xticklabels(labels, fontsize=7)
+    ax.set_ylabel("render time (s, log)")
+    ax.set_title("Peers on the course's 400x400 scenes, 8 lights (one thread each)", fontsize=9)
+
+
+def draw_sum(ax, t):
+    seq = sd.stat(t.select(mode="sequential"))
+    pts = sd.series(t.select(mode="parallel"), "threads")
+    xs = [x for x, _ in pts]
+    flat(ax, xs, seq, COLOURS["sequential"], "sequential loop")
+    band(ax, xs, [s for _, s in pts], COLOURS["columns"], "pthreads, balanced chunks")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xticks(xs)
+    ax.set_xticklabels([f"{int(x)}" for x in xs])
+    ax.minorticks_off()
+    ax.set_xlabel("threads")
+    ax.set_ylabel("time (s, log)")
+    ax.set_title(f"Task 0: summing {int(t.rows[0]['elements']):,} integers", fontsize=9)
+
+
+def finish(fig, ax, context, path, legend=True):
+    if legend:
+        ax.legend(fontsize=7, loc="best")
+    ax.grid(True, which="major", alpha=0.3)
+    fig.text(0.01, 0.01, "Machine: " + sd.machine_line(context), fontsize=6.5, color="#555555")
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def write_pngs(tables, out):
+    written = []
+
+    def single(name, draw, table, **kw):
+        fig, ax = plt.subplots(figsize=(7, 4.3))
+        draw(ax, table, **kw)
+        path = os.path.join(out, name)
+        finish(fig, ax, table.context, path)
+        written.append(path)
+
+    if "threads" in tables:
+        single("time_vs_threads.png", draw_threads, tables["threads"])
+        fig, (a, b) = plt.subplots(1, 2, figsize=(9, 4))
+        draw_speedup(a, b, tables["threads"], int(tables["threads"].context.get("cores", "1")))
+        a.legend(fontsize=7)
+        a.grid(True, alpha=0.3)
+        path = os.path.join(out, "speedup.png")
+        finish(fig, b, tables["threads"].context, path)
+        written.append(path)
+    if "size" in tables:
+        single("time_vs_size.png", draw_size, tables["size"])
+    if "lights" in tables:
+        single("time_vs_lights.png", draw_lights, tables["lights"])
+    if "density" in tables:
+        single("time_vs_density.png", draw_density, tables["density"])
+    if "cluster" in tables:
+        single("cluster.png", draw_cluster, tables["cluster"])
+    if "peers" in tables:
+        fig, ax = plt.subplots(figsize=(8, 4.3))
+        draw_peers(ax, tables)
+        path = os.path.join(out, "peers.png")
+        finish(fig, ax, tables["peers"].context, path)
+        written.append(path)
+    if "sum" in tables:
+        single("sum_lab.png", draw_sum, tables["sum"])
+    return written
+
+
+# ---------------------------------------------------------------- findings
+
+
+def findings(tables):
+    """Every number the write-up quotes, computed from the CSVs, as sentences."""
+    f = {"results": [], "analysis": [], "setup": []}
+    R, A = f["results"], f["analysis"]
+    cores = 1
+    if "threads" in tables:
+        t = tables["threads"]
+        cores = int(t.context.get("cores", "1"))
+        seq = sd.stat(sd.engine_rows(t, "sequential"))
+        sp = speedups(t)
+        one = {e: sd.stat(sd.engine_rows(t, e, threads=1.0)).median for e in ("lights", "columns")}
+        R.append(f"Threads ({describe_config(t)}): sequential median {fmt_s(seq.median)} "
+                 f"(min {fmt_s(seq.min)}, max {fmt_s(seq.max)}, {seq.n} runs).")
+        for e in ("lights", "columns"):
+            best = max(sp[e], key=lambda p: p[1])
+            at2 = [p for p in sp[e] if p[0] == 2]
+            text = f"{LABELS[e].capitalize()}: best speedup {fmt_x(best[1])} at {int(best[0])} threads"
+            if at2:
+                text += f"; at 2 threads {fmt_x(at2[0][1])}, efficiency {at2[0][2] * 100:.0f}%"
+            R.append(text + ".")
+        ratios = [one["lights"] / seq.median, one["columns"] / seq.median]
+        verdict = ("Both above 1: that is the cost of starting and joining a pthread and, for the light engine, "
+                   "of its private accumulator and merge." if min(ratios) > 1.0 else
+                   "A ratio below 1 cannot come from doing more work; it measures the run-to-run noise of a "
+                   "shared machine, which is larger than the threading overhead here." if min(ratios) < 0.95 else
+                   "The overhead of one pthread and its bookkeeping is within the noise.")
+        A.append("Thread overhead. With one thread the parallel engines run the same kernel plus their "
+                 f"scaffolding: the light engine takes {ratios[0]:.2f} and the column engine "
+                 f"{ratios[1]:.2f} times the sequential median. " + verdict)
+        top = max(r["threads"] for r in t.rows)
+        if top > cores:
+            changes = []
+            for e in ("lights", "columns"):
+                at_cores = sd.engine_rows(t, e, threads=float(cores))
+                at_top = sd.engine_rows(t, e, threads=top)
+                if at_cores and at_top:
+                    ratio = sd.stat(at_top).median / sd.stat(at_cores).median
+                    changes.append(f"{LABELS[e]} {ratio:.2f}x the time" +
+                                   (" (slower)" if ratio > 1.02 else " (faster)" if ratio < 0.98 else " (no change)"))
+            started = max(r["threads_started"] for r in sd.engine_rows(t, "lights", threads=top))
+            lights_n = int(t.rows[0]["lights"])
+            A.append(f"Two cores, then oversubscription. This machine has {cores} cores. Going from {cores} to "
+                     f"{int(top)} threads gives " + "; ".join(changes) + ". Threads beyond the cores can only "
+                     "time-share them, adding start-up, context switches and cache contention; the light engine "
+                     f"cannot oversubscribe beyond its lights: at {int(top)} threads it started {int(started)} "
+                     f"({lights_n} lights).")
+        best_all = max(p[1] for e in sp for p in sp[e])
+        if best_all > cores * 1.05:
+            A.append(f"Caution: the best measured speedup, {fmt_x(best_all)}, exceeds the {cores} cores, which "
+                     "parallelism alone cannot do. The machine was shared with other work while it was measured "
+                     f"(load averages at the start: {t.context.get('load', 'not recorded')}), and a process with "
+                     "more runnable threads wins a larger share of shared cores, so the ratios above overstate "
+                     "what the engines gain on an idle machine; the sequential baseline suffered the same load.")
+    if "size" in tables:
+        t = tables["size"]
+        for r in t.rows:
+            r["pixels"] = r["width"] * r["height"]
+        pts = [(x, s.median) for x, s in sd.series(sd.engine_rows(t, "sequential"), "pixels")]
+        big = [p for p in pts if p[0] >= 64 * 64] or pts
+        if len(big) >= 2:
+            k = sd.loglog_slope(big)
+            R.append(f"Image size: the sequential time grows as pixels^{k:.2f} from {int(big[0][0]**0.5)}^2 to "
+                     f"{int(big[-1][0]**0.5)}^2 pixels (least-squares slope on log-log axes; "
+                     f"{fmt_s(big[0][1])} to {fmt_s(big[-1][1])}).")
+            growth = ("grows with the image" if k > 1.1 else "stays about constant" if k > 0.9 else "falls")
+            A.append(f"Cost per pixel. An exponent of {k:.2f} means the work per pixel {growth}. A straightforward "
+                     "course renderer walks from every pixel to every light, each walk as long as the distance, so "
+                     "it costs pixels x lights x side: exponent 1.5. Exponents nearer 1 mean walks are being "
+                     "skipped (obstacle-free boxes, radius culling) or cut short by shadows.")
+        threads = int(max(r["threads"] for r in t.rows))
+        for e in ("lights", "columns"):
+            par = dict((x, s.median) for x, s in sd.series(sd.engine_rows(t, e), "pixels"))
+            faster = [x for x, m in pts if x in par and par[x] < m]
+            if faster:
+                R.append(f"{LABELS[e].capitalize()} at {threads} threads is faster than sequential from "
+                         f"{int(faster[0]**0.5)}x{int(faster[0]**0.5)} on" +
+                         (" (crossover)." if faster[0] != pts[0][0] else " (every size measured)."))
+            else:
+                R.append(f"{LABELS[e].capitalize()} at {threads} threads is never faster than sequential here.")
+    if "lights" in tables:
+        t = tables["lights"]
+        pts = [(x, s.median) for x, s in sd.series(sd.engine_rows(t, "sequential"), "lights")]
+        if len(pts) >= 2:
+            k = sd.loglog_slope(pts)
+            R.append(f"Lights: the sequential time grows as lights^{k:.2f} from {int(pts[0][0])} to "
+                     f"{int(pts[-1][0])} lights ({fmt_s(pts[0][1])} to {fmt_s(pts[-1][1])}).")
+        one = min(r["lights"] for r in t.rows)
+        l1 = sd.stat(sd.engine_rows(t, "lights", lights=one)).median
+        c1 = sd.stat(sd.engine_rows(t, "columns", lights=one)).median
+        s1 = sd.stat(sd.engine_rows(t, "sequential", lights=one)).median
+        A.append(f"The light engine's granularity and merge. With {int(one)} light(s) the light engine has at most "
+                 f"{int(one)} thread(s) of work: {fmt_x(s1 / l1)} speedup against {fmt_x(s1 / c1)} for the column "
+                 "engine. Each of its threads lights a private accumulator over the union of its lights' "
+                 "reach and adds it into the shared image under a pthread mutex, so its merge costs one pass "
+                 "over that union per thread, serialised by the lock; the column engine needs no merge "
+                 "because its threads own disjoint columns.")
+    if "density" in tables:
+        t = tables["density"]
+        pts = sd.series(sd.engine_rows(t, "sequential"), "density")
+        if len(pts) >= 2:
+            lo, hi = pts[0], pts[-1]
+            walks = {d: sd.stat(sd.engine_rows(t, "sequential", density=d), "walks").median for d, _ in (lo, hi)}
+            R.append(f"Density: sequential {fmt_s(lo[1].median)} at density {lo[0]:g} and {fmt_s(hi[1].median)} at "
+                     f"{hi[0]:g}; walks per render {int(walks[lo[0]]):,} and {int(walks[hi[0]]):,}.")
+            peak = max(pts, key=lambda p: p[1].median)
+            A.append(f"Where the time goes. The slowest density is {peak[0]:g} ({fmt_s(peak[1].median)}). With no "
+                     "obstacles every pair is lit by the obstacle-free test without walking; obstacles force walks, "
+                     "and dense scenes end walks early (a shadowed walk stops at its first obstacle), so the time "
+                     "follows the walks and steps counted in the CSV rather than the density itself.")
+    if "cluster" in tables:
+        t = tables["cluster"]
+        seq = {lay: sd.stat(sd.engine_rows(t, "sequential", layout=lay)).median for lay in ("assignment", "cluster")}
+        threads = int(max(r["threads"] for r in t.rows))
+        parts = []
+        for e in ("lights", "columns"):
+            s = {lay: seq[lay] / sd.stat(sd.engine_rows(t, e, layout=lay)).median for lay in ("assignment", "cluster")}
+            parts.append(f"{LABELS[e]} {fmt_x(s['assignment'])} spread, {fmt_x(s['cluster'])} clustered")
+        A.append(f"Balance when lights cluster. At {threads} threads the speedups over sequential are: "
+                 + "; ".join(parts) + ". The column engine gives each thread a fixed block of columns; with "
+                 "the lights in a group near the left edge the per-column work is no longer even (walk lengths "
+                 "and shortcuts depend on the distance to the lights), so one block can finish early. The light "
+                 "engine splits lights, whose costs stay similar when they sit together.")
+    summary = peer_summary(tables)
+    if summary:
+        for scene, strength, stats, diff in summary:
+            c = stats.get("course")
+            text = f"{scene.replace('.png', '')}, strength {strength:g}: course-exact {fmt_s(c.median)}" if c else scene
+            if "naive" in stats and c:
+                text += f", naive {fmt_s(stats['naive'].median)} ({fmt_x(stats['naive'].median / c.median)} slower)"
+            if "libtcod" in stats and c:
+                text += (f", libtcod {fmt_s(stats['libtcod'].median)} (course/libtcod "
+                         f"{c.median / stats['libtcod'].median:.1f}); libtcod's image differs on "
+                         f"{diff * 100:.2f}% of pixels")
+            R.append(text + ".")
+    if "sum" in tables:
+        t = tables["sum"]
+        seq = sd.stat(t.select(mode="sequential")).median
+        pts = sd.series(t.select(mode="parallel"), "threads")
+        best = min(pts, key=lambda p: p[1].median)
+        worst = max(pts, key=lambda p: p[1].median)
+        ok = all(r["correct"] == "true" for r in t.rows)
+        R.append(f"Task 0 ({int(t.rows[0]['elements']):,} integers): sequential {fmt_s(seq)}; best parallel "
+                 f"{fmt_s(best[1].median)} at {int(best[0])} threads ({fmt_x(seq / best[1].median)}), slowest "
+                 f"{fmt_s(worst[1].median)} at {int(worst[0])} threads; {len(t.rows)} sums, "
+                 + ("all equal to the closed form." if ok else "SOME WRONG."))
+        A.append(f"Task 0 shows the same limits on a memory-bound loop: at best {fmt_x(seq / best[1].median)} on "
+                 f"{cores} cores, and {int(worst[0])} threads cost {fmt_x(worst[1].median / seq)} the sequential "
+                 "time, the price of creating and joining that many threads for chunks too small to pay for "
+                 "them.")
+    return f
+
+
+# ---------------------------------------------------------------- the PDF
+
+IMPLEMENTATION = (
+    "raycaster lights a 2D scene (a PNG whose pixels with r+g+b < 10 are solid) with point lights: a pixel "
+    "receives colour x exp(-d^2/strength) from every light whose course walk reaches it, summed per channel with "
+    "saturation and shaded by the pixel's own colour. One kernel decides what one light gives to one box of "
+    "pixels; it skips pairs that cannot change the result exactly (beyond the light's reach, already white, "
+    "obstacle pixels, no obstacle near the segment) and walks the rest with the course's float walk. Three "
+    "schedulers share it: sequential (no threading code), light-parallel (pthreads, each a contiguous share of "
+    "the lights lit into a private accumulator, merged under a pthread mutex) and column-parallel (pthreads, "
+    "each a contiguous block of columns, no merge). Every engine gives the same bits; the harness checks that "
+    "every measured image equals the course-exact one.")
+
+SETUP_FIXED = (
+    "The harness `timing` generates seeded scenes (discs of obstacles added until the density is reached, lights "
+    "kept on open floor) with lights in the assignment's layout (two columns at w/4 and 3w/4, rows spread "
+    "evenly, one in the middle when odd), times only the render call with a steady clock after warm-up runs, "
+    "interleaves the repetitions across engines, and writes one CSV row per run with the kernel's counters. "
+    "Plots show the median and the min-max spread. The naive peer is the same library with pruning off; the "
+    "libtcod peer computes FOV_SHADOW per light over its reach and applies the same colour arithmetic.")
+
+
+class Page:
+    """Text laid out top-down on an A4 page with fig.text."""
+
+    def __init__(self, pdf, title=None):
+        self.pdf = pdf
+        self.fig = plt.figure(figsize=(8.27, 11.69))
+        self.y = 0.965
+        if title:
+            self.fig.text(0.07, self.y, title, fontsize=15, weight="bold", va="top")
+            self.y -= 0.035
+
+    def heading(self, text):
+        self.y -= 0.008
+        self.fig.text(0.07, self.y, text, fontsize=12, weight="bold", va="top")
+        self.y -= 0.024
+
+    def para(self, text, size=8.6, width=112, bullet=False):
+        lines = textwrap.wrap(text, width=width - (3 if bullet else 0))
+        for i, line in enumerate(lines):
+            prefix = ("- " if i == 0 else "  ") if bullet else ""
+            self.fig.text(0.07, self.y, prefix + line, fontsize=size, va="top", family="DejaVu Sans")
+            self.y -= 0.0145 * size / 8.6
+        self.y -= 0.006
+
+    def axes(self, height, ncols=1):
+        """Axes spanning the page width below the text, `height` in figure fraction."""
+        bottom = self.y - height
+        gap = 0.08
+        w = (0.86 - gap * (ncols - 1)) / ncols
+        axes = [self.fig.add_axes((0.09 + i * (w + gap), bottom + 0.035, w, height - 0.05)) for i in range(ncols)]
+        self.y = bottom - 0.005
+        return axes
+
+    def close(self, footer):
+        self.fig.text(0.07, 0.015, footer, fontsize=6.5, color="#555555")
+        self.pdf.savefig(self.fig)
+        plt.close(self.fig)
+
+
+def style(ax, legend=True):
+    if legend:
+        ax.legend(fontsize=6.5, loc="best")
+    ax.grid(True, alpha=0.3)
+    ax.tick_params(labelsize=7)
+    ax.xaxis.label.set_size(7.5)
+    ax.yaxis.label.set_size(7.5)
+
+
+def write_pdf(tables, path, elapsed):
+    f = findings(tables)
+    any_table = next(iter(tables.values()))
+    context = any_table.context
+    footer = "Machine: " + sd.machine_line(context)
+    with PdfPages(path) as pdf:
+        p = Page(pdf, "raycaster: performance study")
+        p.heading("Implementation")
+        p.para(IMPLEMENTATION)
+        p.heading("Experimental setup")
+        p.para(f"Machine: {context.get('cpu', 'unknown')}, {context.get('cores', '?')} online cores; compiler "
+               f"{context.get('compiler', '?')}, build type {context.get('build_type', '?')}; commit "
+               f"{context.get('commit', 'unknown')}; measured {context.get('date', '?')}; load averages at the "
+               f"start {context.get('load', 'not recorded')} (1, 5, 15 min)"
+               + (f"; the sweeps took {elapsed} s." if elapsed else "."))
+        p.para(SETUP_FIXED)
+        for name in ("threads", "size", "lights", "density", "cluster", "peers", "peers42", "sum"):
+            if name in tables:
+                t = tables[name]
+                reps = int(max(r["rep"] for r in t.rows)) + 1
+                p.para(f"{name}: {len(t.rows)} measured runs, {reps} per configuration; "
+                       f"{t.context.get('command', '')}", size=7.2, width=135, bullet=True)
+        if "threads" in tables:
+            (ax,) = p.axes(0.30)
+            draw_threads(ax, tables["threads"])
+            style(ax)
+        p.close(footer)
+
+        p = Page(pdf)
+        p.heading("Results")
+        for line in f["results"]:
+            p.para(line, size=8.2, bullet=True, width=118)
+        grid = [(n, d) for n, d in (("size", draw_size), ("lights", draw_lights), ("density", draw_density),
+                                     ("cluster", draw_cluster)) if n in tables]
+        for i in range(0, len(grid), 2):
+            pair = grid[i:i + 2]
+            axes = p.axes(min(0.27, (p.y - 0.03) / max(1, (len(grid) - i + 1) // 2)), ncols=2)
+            for ax, (n, draw) in zip(axes, pair):
+                draw(ax, tables[n])
+                ax.set_title(ax.get_title(), fontsize=7)
+                style(ax)
+        p.close(footer)
+
+        p = Page(pdf)
+        p.heading("Analysis")
+        for line in f["analysis"]:
+            p.para(line, size=8.2, width=118)
+        panels = []
+        if "threads" in tables:
+            a, b = p.axes(0.2, ncols=2)
+            draw_speedup(a, b, tables["threads"], int(tables["threads"].context.get("cores", "1")))
+            style(a)
+            style(b, legend=False)
+        bottom = [n for n in ("peers", "sum") if n in tables]
+        if bottom:
+            axes = p.axes(min(0.22, p.y - 0.03), ncols=len(bottom))
+            for ax, n in zip(axes, bottom):
+                if n == "peers":
+                    draw_peers(ax, tables)
+                    ax.set_title("Peers, 400x400 course scenes, 8 lights", fontsize=7)
+                else:
+                    draw_sum(ax, tables["sum"])
+                    ax.set_title(ax.get_title(), fontsize=7)
+                style(ax)
+        p.close(footer)
+    return path
+
+
+def main():
+    parser = argparse.ArgumentParser(description="Plots and the write-up of a timing study")
+    parser.add_argument("--csv-dir", required=True, help="the folder tools/study wrote its CSVs into")
+    parser.add_argument("--out", help="where the PNGs and the PDF go (default: the CSV folder)")
+    parser.add_argument("--no-pdf", action="store_true", help="only the PNGs")
+    parser.add_argument("--elapsed", type=int, default=0, help="seconds the sweeps took (quoted in the PDF)")
+    args = parser.parse_args()
+    out = args.out or args.csv_dir
+    os.makedirs(out, exist_ok=True)
+    try:
+        tables = sd.load(args.csv_dir)
+    except (OSError, ValueError) as e:
+        sys.stderr.write(f"plot_study: {e}\n")
+        return 1
+    if not tables:
+        sys.stderr.write(f"plot_study: no study CSVs (threads.csv, size.csv, ...) in {args.csv_dir}\n")
+        return 1
+    for path in write_pngs(tables, out):
+        print(path)
+    if not args.no_pdf:
+        print(write_pdf(tables, os.path.join(out, "raycast_writeup.pdf"), args.elapsed))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
