@@ -54,6 +54,10 @@ add_library(raycaster STATIC
   src/engines/parallel_lights.cpp
   src/engines/sequential.cpp
   src/engines/threads.cpp
+  src/kernel_modes.cpp
+  src/quality.cpp
+  src/visibility/exact.cpp
+  src/visibility/fast.cpp
   src/visibility/course_map.cpp)
 add_library(raycaster::raycaster ALIAS raycaster)
 target_include_directories(raycaster

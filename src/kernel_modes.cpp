@@ -1,0 +1,417 @@
+#include "kernel_modes.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "engines/engines.hpp"
+#include "raycaster/color.hpp"
+#include "raycaster/walk.hpp"
+#include "visibility/exact.hpp"
+#include "visibility/fast.hpp"
+
+namespace raycaster::detail {
+namespace {
+
+std::string format_double(double v) {
+    std::ostringstream out;
+    out.precision(17);
+    out << v;
+    return out.str();
+}
+
+// No obstacle anywhere: nothing to decide. The kernel picks this strategy instead
+// of running any visibility code when the scene has no obstacles.
+struct Unblocked {
+    Unblocked(const ObstacleMap&, PixelLocation, Box, bool) {}
+    bool visible(PixelLocation, VisibilityCounts&) const { return true; }
+};
+
+// The course's walk (walk.hpp), with the same exact shortcuts as CourseKernel:
+// adjacent pixels are lit, and a walk cannot be stopped when no obstacle lies within
+// one pixel of the box spanned by L and P. Decisions equal CourseKernel's bit for bit.
+class CourseVisibility {
+public:
+    CourseVisibility(const ObstacleMap& obstacles, PixelLocation light, Box, bool prune)
+        : obstacles_(obstacles), light_(light), prune_(prune) {}
+
+    bool visible(PixelLocation pixel, VisibilityCounts& counts) const {
+        if (pixel.adjacent_to(light_)) return true;
+        if (prune_ && obstacles_.clear(Box{std::min(pixel.x, light_.x) - 1, std::min(pixel.y, light_.y) - 1,
+                                           std::max(pixel.x, light_.x) + 2, std::max(pixel.y, light_.y) + 2})) {
+            ++counts.shortcuts;
+            return true;
+        }
+        ++counts.traversals;
+        const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
+        return course_visible(light_, pixel, solid, &counts.steps);
+    }
+
+private:
+    const ObstacleMap& obstacles_;
+    PixelLocation light_;
+    bool prune_;
+};
+
+// Adding one light's share to a cell. Course shading truncates each light to 8 bits
+// (rule 2 with k rounded to float); precise shading keeps 32 fractional bits.
+void add_light(Color& sum, Color color, double k) {
+    sum = saturating_add(sum, contribution(color, static_cast<float>(k)));
+}
+std::uint64_t fixed_channel(std::uint8_t c, double k) {
+    // 0 <= c * k <= 255, so the rounded value is at most kCap: no overflow.
+    return static_cast<std::uint64_t>(std::llround(static_cast<double>(c) * k * static_cast<double>(FixedColor::kOne)));
+}
+void add_light(FixedColor& sum, Color color, double k) {
+    sum = saturating_add(sum, FixedColor{fixed_channel(color.r, k), fixed_channel(color.g, k), fixed_channel(color.b, k)});
+}
+bool saturated(Color c) { return c == kWhite; }
+bool saturated(const FixedColor& c) { return c.saturated(); }
+
+// The sub-pixel points of a sampled render, in units of 1/q pixel. q = 2 N m with m
+// even: pixel samples sit at odd multiples of m inside the pixel and light samples at
+// odd coordinates, so no point ever lies on a cell boundary (boundaries are the
+// multiples of q, which are even).
+struct SamplePattern {
+    static constexpr std::int64_t kSubdivision = 64;  // m: light samples snap to 1/(2 N m) pixel
+    std::int64_t q = 0;
+    std::vector<SubPoint> pixel_offsets;  // N x N, from the pixel's top-left corner
+    std::vector<SubPoint> light_offsets;  // from the light pixel's top-left corner
+    std::size_t pairs = 0;                // pairs per (pixel, light)
+    std::size_t stride = 1;               // pair p uses light sample (p * stride) % light count
+    Box light_cells;                      // cells holding light samples, relative to the light's cell
+};
+
+std::int64_t make_odd(std::int64_t v) { return (v % 2 != 0) ? v : (v >= 0 ? v + 1 : v - 1); }
+
+SamplePattern make_pattern(int n, double radius) {
+    SamplePattern s;
+    const std::int64_t m = SamplePattern::kSubdivision;
+    s.q = 2 * n * m;
+    for (int iy = 0; iy < n; ++iy) {
+        for (int ix = 0; ix < n; ++ix) s.pixel_offsets.push_back({(2 * ix + 1) * m, (2 * iy + 1) * m});
+    }
+    const std::int64_t centre = s.q / 2;  // even, never a multiple of q
+    if (radius == 0) {
+        s.light_offsets.push_back({centre, centre});
+    } else {
+        // A stratified M x M grid over the disk's bounding square, keeping the points
+        // inside the disk: deterministic and decided in integers once R is rounded.
+        const int mm = std::max(n, 4);
+        const auto big_r = static_cast<std::int64_t>(std::llround(radius * static_cast<double>(s.q)));
+        for (int j = 0; j < mm; ++j) {
+            for (int i = 0; i < mm; ++i) {
+                const std::int64_t ox = make_odd((2 * i + 1 - mm) * big_r / mm);
+                const std::int64_t oy = make_odd((2 * j + 1 - mm) * big_r / mm);
+                if (ox * ox + oy * oy <= big_r * big_r) s.light_offsets.push_back({centre + ox, centre + oy});
+            }
+        }
+        if (s.light_offsets.empty()) s.light_offsets.push_back({centre + 1, centre + 1});
+    }
+    const std::size_t k = s.light_offsets.size();
+    s.pairs = std::max(s.pixel_offsets.size(), k);
+    // A stride near 0.618 k, coprime with k, spreads successive pixel samples over
+    // distant light samples (a fixed, deterministic decorrelation).
+    s.stride = std::max<std::size_t>(1, k * 618 / 1000);
+    while (std::gcd(s.stride, k) != 1) ++s.stride;
+    const auto floor_div = [](std::int64_t a, std::int64_t q) { return a >= 0 ? a / q : -((-a + q - 1) / q); };
+    Box cells{0, 0, 0, 0};
+    for (const SubPoint& o : s.light_offsets) {
+        const Box c{static_cast<int>(floor_div(o.x, s.q)), static_cast<int>(floor_div(o.y, s.q)),
+                    static_cast<int>(floor_div(o.x, s.q)) + 1, static_cast<int>(floor_div(o.y, s.q)) + 1};
+        cells = cells.unite(c);
+    }
+    s.light_cells = cells;
+    return s;
+}
+
+std::int64_t far_d2(PixelLocation at, Box image) {
+    const std::int64_t fx = std::max<std::int64_t>(at.x - image.x0, image.x1 - 1 - at.x);
+    const std::int64_t fy = std::max<std::int64_t>(at.y - image.y0, image.y1 - 1 - at.y);
+    return fx * fx + fy * fy;
+}
+
+Box box_within(PixelLocation at, std::int64_t d2, Box image) {
+    auto r = static_cast<std::int64_t>(std::sqrt(static_cast<double>(d2)));
+    while (r * r > d2) --r;
+    while ((r + 1) * (r + 1) <= d2) ++r;
+    const auto clamp = [](std::int64_t v, int lo, int hi) {
+        return static_cast<int>(std::clamp<std::int64_t>(v, lo, hi));
+    };
+    return Box{clamp(at.x - r, image.x0, image.x1), clamp(at.y - r, image.y0, image.y1),
+               clamp(at.x + r + 1, image.x0, image.x1), clamp(at.y + r + 1, image.y0, image.y1)};
+}
+
+}  // namespace
+
+std::uint8_t precise_shade_channel(std::uint64_t illumination, std::uint8_t scene) {
+    const std::uint64_t i = std::min(illumination, FixedColor::kCap);
+    // i * s <= 255 * 2^32 * 255 < 2^56: exact in 64 bits.
+    const std::uint64_t denominator = 255 * FixedColor::kOne;
+    return static_cast<std::uint8_t>((i * scene + denominator / 2) / denominator);
+}
+
+void validate_modes(const RenderOptions& options, const std::vector<Light>& lights) {
+    if (options.samples < 1 || options.samples > kMaxSamples) {
+        throw std::invalid_argument("samples must be between 1 and " + std::to_string(kMaxSamples) + ", got " +
+                                    std::to_string(options.samples));
+    }
+    if (options.samples > 1 && options.visibility != Visibility::exact) {
+        throw std::invalid_argument("samples " + std::to_string(options.samples) + " needs visibility 'exact' (got '" +
+                                    std::string(visibility_name(options.visibility)) +
+                                    "'): every sample is decided by the exact rule");
+    }
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const double r = lights[i].radius;
+        if (!(std::isfinite(r) && r >= 0 && r <= kMaxLightRadius)) {
+            throw std::invalid_argument("light " + std::to_string(i) + ": radius must be finite, >= 0 and <= " +
+                                        format_double(kMaxLightRadius) + ", got " + format_double(r));
+        }
+    }
+}
+
+ModesKernel::ModesKernel(const Image& scene, const ObstacleMap& obstacles, const RenderOptions& options)
+    : scene_(scene), obstacles_(obstacles), options_(options) {}
+
+LightPlan ModesKernel::plan(const PreparedLight& prepared) const {
+    const Light& light = prepared.light;
+    const Box image = obstacles_.bounds();
+    LightPlan p;
+    // Area lights and sub-pixel samples exist only for exact visibility; course and
+    // fast visibility treat every light as a point at its pixel's centre.
+    p.sampled = options_.visibility == Visibility::exact && (options_.samples > 1 || light.radius > 0);
+    if (!options_.prune) {
+        p.max_d2 = std::numeric_limits<std::int64_t>::max();
+        p.reach = image;
+        return p;
+    }
+    if (options_.shading == Shading::course && !p.sampled) {
+        // The course's own exact cull (kernel.cpp): beyond max_d2 a contribution truncates to 0.
+        p.max_d2 = prepared.max_d2;
+        p.reach = prepared.reach;
+        return p;
+    }
+    const int brightest = std::max({light.color.r, light.color.g, light.color.b});
+    if (brightest == 0) return p;
+    // The smallest falloff that can still change a cell: 1 / brightest for 8-bit
+    // shading (scaled down by a safety factor for the float rounding of k), half a
+    // fixed-point unit for precise shading.
+    const double k_min = options_.shading == Shading::course
+                             ? (1.0 - 1e-6) / brightest
+                             : 0.5 / (static_cast<double>(brightest) * static_cast<double>(FixedColor::kOne));
+    // exp(-d^2 / s) >= k_min  <=>  d^2 <= s * ln(1 / k_min), d measured between sample points.
+    const double sample_d = std::sqrt(light.strength * std::log(1.0 / k_min)) * (1 + 1e-9);
+    // A pixel sample lies within sqrt(2)/2 of its centre, a light sample within the radius
+    // (plus its 1/q rounding) of the light's centre.
+    const double centre_d = sample_d + (p.sampled ? light.radius + 0.7072 + 1e-3 : 0.0) + 1.0;
+    const std::int64_t far = far_d2(light.position, image);
+    const double centre_d2 = centre_d * centre_d;
+    p.max_d2 = (std::isfinite(centre_d2) && centre_d2 < static_cast<double>(far))
+                   ? static_cast<std::int64_t>(std::ceil(centre_d2))
+                   : far;
+    p.reach = box_within(light.position, p.max_d2, image);
+    return p;
+}
+
+std::unique_ptr<LightBuffer> ModesKernel::make_buffer(Box box) const {
+    if (options_.shading == Shading::precise) return std::make_unique<Buffer<FixedColor>>(box);
+    return std::make_unique<Buffer<Color>>(box);
+}
+
+Box ModesKernel::reach(const PreparedLight& light) const {
+    const LightPlan p = plan(light);
+    return p.max_d2 < 0 ? Box{} : p.reach;
+}
+
+void ModesKernel::merge(LightBuffer& into, const LightBuffer& from) const {
+    if (options_.shading == Shading::precise) {
+        static_cast<Buffer<FixedColor>&>(into).add(static_cast<const Buffer<FixedColor>&>(from));
+    } else {
+        static_cast<Buffer<Color>&>(into).add(static_cast<const Buffer<Color>&>(from));
+    }
+}
+
+void ModesKernel::light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const {
+    if (options_.shading == Shading::precise) {
+        light_cell(light, region, static_cast<Buffer<FixedColor>&>(buf), stats);
+    } else {
+        light_cell(light, region, static_cast<Buffer<Color>&>(buf), stats);
+    }
+}
+
+template <class Cell>
+void ModesKernel::light_cell(const PreparedLight& light, Box region, Buffer<Cell>& acc, RenderStats& stats) const {
+    const LightPlan p = plan(light);
+    if (p.max_d2 < 0) return;
+    const Box box = region.intersect(p.reach);
+    if (box.empty()) return;
+    if (p.sampled) {
+        light_sampled(light, p, box, acc, stats);
+        return;
+    }
+    // One centre-to-centre pair per pixel; a scene without obstacles runs no visibility code.
+    if (!obstacles_.any()) {
+        light_point<Cell, Unblocked>(light, p, box, acc, stats);
+        return;
+    }
+    switch (options_.visibility) {
+        case Visibility::course: light_point<Cell, CourseVisibility>(light, p, box, acc, stats); return;
+        case Visibility::exact: light_point<Cell, ExactVisibility>(light, p, box, acc, stats); return;
+        case Visibility::fast: light_point<Cell, FastVisibility>(light, p, box, acc, stats); return;
+    }
+}
+
+template <class Cell, class Strategy>
+void ModesKernel::light_point(const PreparedLight& prepared, const LightPlan& p, Box box, Buffer<Cell>& acc,
+                              RenderStats& stats) const {
+    const Light& light = prepared.light;
+    const PixelLocation from = light.position;
+    const Strategy visibility(obstacles_, from, box, options_.prune);
+    VisibilityCounts counts;
+    for (int y = box.y0; y < box.y1; ++y) {
+        const std::int64_t dy = y - from.y;
+        for (int x = box.x0; x < box.x1; ++x) {
+            ++stats.pairs_considered;
+            if (obstacles_.solid_unchecked(x, y)) {
+                ++stats.obstacle_pixels;
+                continue;
+            }
+            const std::int64_t dx = x - from.x;
+            const std::int64_t d2 = dx * dx + dy * dy;
+            if (d2 > p.max_d2) {
+                ++stats.culled_by_radius;
+                continue;
+            }
+            Cell& sum = acc.at(x, y);
+            if (options_.prune && saturated(sum)) {
+                ++stats.saturated;
+                continue;
+            }
+            if (!visibility.visible({x, y}, counts)) {
+                ++stats.shadowed;
+                continue;
+            }
+            add_light(sum, light.color, std::exp(-static_cast<double>(d2) / light.strength));
+        }
+    }
+    stats.clear_boxes += counts.shortcuts;
+    stats.walks += counts.traversals;
+    stats.steps += counts.steps;
+}
+
+template <class Cell>
+void ModesKernel::light_sampled(const PreparedLight& prepared, const LightPlan& p, Box box, Buffer<Cell>& acc,
+                                RenderStats& stats) const {
+    const Light& light = prepared.light;
+    const PixelLocation from = light.position;
+    const SamplePattern pattern = make_pattern(options_.samples, light.radius);
+    const std::int64_t q = pattern.q;
+    const double q2 = static_cast<double>(q) * static_cast<double>(q);
+    const std::size_t pixel_count = pattern.pixel_offsets.size();
+    const std::size_t light_count = pattern.light_offsets.size();
+    const bool occluders = obstacles_.any();
+    const Box light_cells{from.x + pattern.light_cells.x0, from.y + pattern.light_cells.y0,
+                          from.x + pattern.light_cells.x1, from.y + pattern.light_cells.y1};
+    VisibilityCounts counts;
+    for (int y = box.y0; y < box.y1; ++y) {
+        const std::int64_t dy = y - from.y;
+        for (int x = box.x0; x < box.x1; ++x) {
+            ++stats.pairs_considered;
+            if (obstacles_.solid_unchecked(x, y)) {
+                ++stats.obstacle_pixels;
+                continue;
+            }
+            const std::int64_t dx = x - from.x;
+            if (dx * dx + dy * dy > p.max_d2) {
+                ++stats.culled_by_radius;
+                continue;
+            }
+            Cell& sum = acc.at(x, y);
+            if (options_.prune && saturated(sum)) {
+                ++stats.saturated;
+                continue;
+            }
+            // Every segment lies in the box spanned by the pixel and the light samples'
+            // cells; with no obstacle there (other than possibly none), none can be blocked.
+            const bool check = occluders && !(options_.prune && obstacles_.clear(light_cells.unite({x, y, x + 1, y + 1})));
+            if (occluders && !check) ++stats.clear_boxes;
+            double k_sum = 0;  // summed in pair order: the same for every engine and thread
+            for (std::size_t i = 0; i < pattern.pairs; ++i) {
+                const SubPoint po = pattern.pixel_offsets[i % pixel_count];
+                const SubPoint lo = pattern.light_offsets[(i * pattern.stride) % light_count];
+                const SubPoint a{std::int64_t{from.x} * q + lo.x, std::int64_t{from.y} * q + lo.y};
+                const SubPoint b{std::int64_t{x} * q + po.x, std::int64_t{y} * q + po.y};
+                if (check && !exact_segment_clear(obstacles_, a, b, q, from, counts)) continue;
+                const auto ex = static_cast<double>(b.x - a.x);
+                const auto ey = static_cast<double>(b.y - a.y);
+                k_sum += std::exp(-((ex * ex + ey * ey) / q2) / light.strength);
+            }
+            if (k_sum == 0) {
+                ++stats.shadowed;
+                continue;
+            }
+            add_light(sum, light.color, k_sum / static_cast<double>(pattern.pairs));
+        }
+    }
+    stats.walks += counts.traversals;
+    stats.steps += counts.steps;
+}
+
+void ModesKernel::shade(const LightBuffer& buf, Box region, Image& out) const {
+    for (int y = region.y0; y < region.y1; ++y) {
+        for (int x = region.x0; x < region.x1; ++x) {
+            if (obstacles_.solid_unchecked(x, y)) {
+                out.at(x, y) = kBlack;
+                continue;
+            }
+            const Color s = scene_.at(x, y);
+            if (options_.shading == Shading::precise) {
+                const FixedColor& i = static_cast<const Buffer<FixedColor>&>(buf).at(x, y);
+                out.at(x, y) = {precise_shade_channel(i.r, s.r), precise_shade_channel(i.g, s.g),
+                                precise_shade_channel(i.b, s.b)};
+            } else {
+                out.at(x, y) = raycaster::shade(static_cast<const Buffer<Color>&>(buf).at(x, y), s);
+            }
+        }
+    }
+}
+
+Image render_modes(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options,
+                   RenderStats* stats) {
+    if (options.max_threads < 1) {
+        throw std::invalid_argument("max_threads must be at least 1, got " + std::to_string(options.max_threads));
+    }
+    if (scene.empty()) {
+        throw std::invalid_argument("scene is empty (" + std::to_string(scene.width()) + "x" +
+                                    std::to_string(scene.height()) + ")");
+    }
+    validate_lights(lights, scene);
+    validate_modes(options, lights);
+
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    const ObstacleMap obstacles(scene);
+    std::vector<PreparedLight> prepared;
+    prepared.reserve(lights.size());
+    for (const Light& light : lights) prepared.push_back(prepare_light(light, obstacles.bounds()));
+    const double prepare_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+
+    RenderStats local;
+    RenderStats& s = stats ? *stats : local;
+    s = RenderStats{};
+    s.prepare_seconds = prepare_seconds;
+    const ModesKernel kernel(scene, obstacles, options);
+    const RenderJob job{kernel, obstacles.bounds(), prepared, options.max_threads};
+    switch (options.engine) {
+        case Engine::sequential: return run_sequential(job, s);
+        case Engine::lights: return run_parallel_lights(job, s);
+        case Engine::columns: return run_parallel_columns(job, s);
+    }
+    throw std::invalid_argument("unknown engine value " + std::to_string(static_cast<int>(options.engine)));
+}
+
+}  // namespace raycaster::detail

@@ -1,0 +1,111 @@
+// The accuracy modes (issue 4) as one Kernel: exact, fast or course visibility;
+// course (8-bit per light) or precise (fixed point, rounded once) shading; N x N
+// stratified samples per pixel; area lights of a given radius.
+//
+// What a render does is planned once per light (LightPlan), so that a scene only
+// pays for what it calls for:
+//   - no obstacles in the scene: no visibility work at all, every open pixel in
+//     reach is lit;
+//   - samples == 1 and radius == 0: one centre-to-centre pair per pixel, decided by
+//     the chosen strategy (src/visibility/), no sampling code runs;
+//   - otherwise: sampled pairs, each decided by the exact rule on sub-pixel points.
+//
+// Determinism: every (pixel, light) contribution is computed from start to end by
+// one call, in a fixed order, and buffers add integers with a saturating add that
+// is commutative and associative. So the result never depends on the engine, the
+// thread count or the order in which threads merge.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "kernel.hpp"
+#include "raycaster/image.hpp"
+#include "raycaster/light.hpp"
+#include "raycaster/render.hpp"
+
+namespace raycaster::detail {
+
+// Precise shading's cell: per channel, light in units of 2^-32 of one 8-bit step,
+// capped at 255 (anything above shades to white anyway). For non-negative values
+// min(a + b, cap) is commutative and associative, so merge order never matters.
+struct FixedColor {
+    static constexpr int kFractionBits = 32;
+    static constexpr std::uint64_t kOne = std::uint64_t{1} << kFractionBits;
+    static constexpr std::uint64_t kCap = 255 * kOne;
+
+    std::uint64_t r = 0, g = 0, b = 0;
+
+    friend constexpr bool operator==(FixedColor, FixedColor) = default;
+    bool saturated() const { return r == kCap && g == kCap && b == kCap; }
+};
+
+constexpr std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
+    // a, b <= kCap < 2^40, so the sum cannot wrap.
+    return std::min(a + b, FixedColor::kCap);
+}
+constexpr FixedColor saturating_add(FixedColor a, FixedColor b) {
+    return {saturating_add(a.r, b.r), saturating_add(a.g, b.g), saturating_add(a.b, b.b)};
+}
+
+// One channel of precise shading: round(min(I, 255) * s / 255) for illumination I
+// (in fixed point) and scene value s, in integer arithmetic, halves rounded up.
+std::uint8_t precise_shade_channel(std::uint64_t illumination, std::uint8_t scene);
+
+// The largest radius (pixels) an area light may have: keeps sample coordinates far
+// inside 64-bit range and the sample pattern meaningful.
+inline constexpr double kMaxLightRadius = 65536.0;
+// The largest N for --samples (N x N points per pixel).
+inline constexpr int kMaxSamples = 64;
+
+// Throws std::invalid_argument naming the field and value when options or lights
+// ask for something the modes cannot do: samples outside 1..kMaxSamples, samples > 1
+// without exact visibility (sampling is defined with exact visibility per sample),
+// or a light radius that is not finite, is negative or exceeds kMaxLightRadius.
+void validate_modes(const RenderOptions& options, const std::vector<Light>& lights);
+
+// How one light is simulated, decided once from the options and the light.
+struct LightPlan {
+    bool sampled = false;        // false: one centre-to-centre pair per pixel
+    std::int64_t max_d2 = -1;    // pixels whose centre is farther (squared) get nothing; -1: nothing at all
+    Box reach;                   // the pixels within max_d2, clipped to the image
+};
+
+class ModesKernel final : public Kernel {
+public:
+    // Precondition: validate_modes(options, lights) passed for every light rendered;
+    // `scene` and `obstacles` outlive the kernel.
+    ModesKernel(const Image& scene, const ObstacleMap& obstacles, const RenderOptions& options);
+
+    std::unique_ptr<LightBuffer> make_buffer(Box box) const override;
+    Box reach(const PreparedLight& light) const override;
+    void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
+    void merge(LightBuffer& into, const LightBuffer& from) const override;
+    void shade(const LightBuffer& buf, Box region, Image& out) const override;
+
+    LightPlan plan(const PreparedLight& light) const;
+
+private:
+    template <class Cell, class Strategy>
+    void light_point(const PreparedLight& light, const LightPlan& plan, Box box, Buffer<Cell>& acc,
+                     RenderStats& stats) const;
+    template <class Cell>
+    void light_sampled(const PreparedLight& light, const LightPlan& plan, Box box, Buffer<Cell>& acc,
+                       RenderStats& stats) const;
+    template <class Cell>
+    void light_cell(const PreparedLight& light, Box region, Buffer<Cell>& acc, RenderStats& stats) const;
+
+    const Image& scene_;
+    const ObstacleMap& obstacles_;
+    RenderOptions options_;
+};
+
+// Renders with ModesKernel through the engine chosen in `options`: what render()
+// does for any options other than the course model. Validates like render() and
+// validate_modes(); throws what they throw, and std::system_error when a thread
+// cannot be started.
+Image render_modes(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options,
+                   RenderStats* stats);
+
+}  // namespace raycaster::detail
