@@ -78,10 +78,16 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
 
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    const detail::ObstacleMap obstacles(scene);
     std::vector<detail::PreparedLight> prepared;
     prepared.reserve(lights.size());
-    for (const Light& light : lights) prepared.push_back(detail::prepare_light(light, obstacles.bounds()));
+    const detail::Box image{0, 0, scene.width(), scene.height()};
+    for (const Light& light : lights) prepared.push_back(detail::prepare_light(light, image));
+    // The course kernel reads obstacles only within the lights' reach (all of the
+    // image without pruning), and needs no summed-area table: its shadow maps
+    // answer the light's row and column from their own scans.
+    std::vector<detail::Box> active;
+    for (const detail::PreparedLight& p : prepared) active.push_back(options.prune ? p.reach : image);
+    const detail::ObstacleMap obstacles(scene, active);
     const double prepare_seconds = std::chrono::duration<double>(clock::now() - t0).count();
 
     RenderStats local;
