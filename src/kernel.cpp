@@ -127,7 +127,7 @@ void CourseKernel::merge(LightBuffer& into, const LightBuffer& from) const {
     static_cast<CourseBuffer&>(into).add(static_cast<const CourseBuffer&>(from));
 }
 
-void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer& buffer, RenderStats& stats) const {
+void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer& buffer, RenderStats& totals) const {
     auto& acc = static_cast<CourseBuffer&>(buffer);
     const Light& light = prepared.light;
     const PixelLocation from = light.position;
@@ -135,6 +135,10 @@ void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer&
     const Box box = region.intersect(reach(prepared));
     if (box.empty()) return;
     const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
+    // Counted locally: the buffer's byte stores could alias the caller's counters
+    // and would keep the compiler from holding them in registers.
+    RenderStats stats;
+    std::uint64_t steps = 0;
 
     // With pruning, a light whose rays to this box meet no obstacle lights every
     // open pixel; otherwise a shadow map decides most pixels without walking.
@@ -177,7 +181,7 @@ void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer&
                 const Verdict verdict = map ? map->decide(to) : Verdict::unknown;
                 if (verdict == Verdict::unknown) {
                     ++stats.walks;
-                    lit = course_visible(from, to, solid, &stats.steps);
+                    lit = course_visible(from, to, solid, &steps);
                 } else {
                     ++stats.map_decided;
                     lit = verdict == Verdict::lit;
@@ -187,6 +191,8 @@ void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer&
             if (lit) sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
         }
     }
+    stats.steps = steps;
+    add_counts(totals, stats);
 }
 
 namespace {

@@ -37,7 +37,7 @@ CourseShadowMap::CourseShadowMap(const ObstacleMap& obstacles, PixelLocation lig
     while (down_ < area.y1 && !obstacles.solid_unchecked(light.x, down_)) ++down_;
 
     const int reach = std::max({light.x - area.x0, area.x1 - light.x, light.y - area.y0, area.y1 - light.y});
-    bins_ = std::max(64, 8 * reach);
+    bins_ = std::max(64, 16 * reach);
     for (Quadrant& q : quadrants_) {
         q.first_touch2.assign(static_cast<std::size_t>(bins_), kInfinity);
         q.blocked2.assign(static_cast<std::size_t>(bins_), kInfinity);
