@@ -11,6 +11,7 @@ peers, peers42, sum; any may be missing) and writes:
   cluster.png     spread against clustered lights (load balance);
   peers.png       the course renderer against the naive walk and libtcod;
   sum_lab.png     Task 0, the pthread array sum;
+  summary.md      the peers table and the findings, as markdown for the README;
   raycast_writeup.pdf  three pages: Implementation, Experimental setup, Results,
       Analysis. Every number in its text is computed here from the CSVs.
 Run it with Debian's python (/usr/bin/python3), which sees python3-matplotlib.
@@ -48,6 +49,11 @@ def fmt_s(seconds):
     if seconds >= 1e-3:
         return f"{seconds * 1e3:.1f} ms"
     return f"{seconds * 1e6:.0f} us"
+
+
+def fmt_strength(strength):
+    """42 -> "42", 100000 -> "1e5"."""
+    return f"{strength:.3g}".replace("e+0", "e").replace("e+", "e")
 
 
 def fmt_x(ratio):
@@ -112,7 +118,7 @@ def draw_size(ax, t):
     draw_engines_against(ax, t, "pixels", "image size (pixels, log)", "")
     sizes = sorted({(int(r["width"]), int(r["height"])) for r in t.rows})
     ax.set_xticks([w * h for w, h in sizes])
-    ax.set_xticklabels([f"{w}x{h}" for w, h in sizes], fontsize=6)
+    ax.set_xticklabels([f"{w}\u00b2" if w == h else f"{w}x{h}" for w, h in sizes], fontsize=7)
     ax.minorticks_off()
     r = t.rows[0]
     ax.set_title(f"Time against image size ({int(r['lights'])} lights, density {r['density']:g}, "
@@ -197,11 +203,16 @@ def peer_summary(tables):
             stats = {}
             diff = None
             for renderer in ("course", "naive", "libtcod"):
-                rows = t.select(scene=scene, renderer=renderer)
+                rows = t.select(scene=scene, renderer=renderer, engine="sequential")
                 if rows:
                     stats[renderer] = sd.stat(rows)
                     if renderer == "libtcod":
                         diff = rows[0]["differing_fraction"]
+            for e in ("lights", "columns"):  # the parallel engines, where measured
+                for threads in (1.0, 2.0):
+                    rows = t.select(scene=scene, renderer="course", engine=e, threads=threads)
+                    if rows:
+                        stats[f"{e}{int(threads)}"] = sd.stat(rows)
             out.append((scene, strength, stats, diff))
     return out
 
@@ -211,7 +222,7 @@ def draw_peers(ax, tables):
     width = 0.27
     labels = []
     for j, (scene, strength, stats, _) in enumerate(summary):
-        labels.append(f"{scene.replace('.png', '')}\nstrength {strength:g}")
+        labels.append(f"{scene.replace('.png', '').replace('large_', '')}\ns={fmt_strength(strength)}")
         for i, renderer in enumerate(("course", "naive", "libtcod")):
             if renderer in stats:
                 s = stats[renderer]
@@ -439,10 +450,16 @@ def findings(tables):
                  f"{fmt_s(best[1].median)} at {int(best[0])} threads ({fmt_x(seq / best[1].median)}), slowest "
                  f"{fmt_s(worst[1].median)} at {int(worst[0])} threads; {len(t.rows)} sums, "
                  + ("all equal to the closed form." if ok else "SOME WRONG."))
-        A.append(f"Task 0 shows the same limits on a memory-bound loop: at best {fmt_x(seq / best[1].median)} on "
-                 f"{cores} cores, and {int(worst[0])} threads cost {fmt_x(worst[1].median / seq)} the sequential "
-                 "time, the price of creating and joining that many threads for chunks too small to pay for "
-                 "them.")
+        cores = int(t.context.get("cores", cores))
+        best_x = seq / best[1].median
+        text = (f"Task 0, the array sum, is a memory-bound loop: at best {fmt_x(best_x)} with {int(best[0])} "
+                f"threads on {cores} cores, and {int(worst[0])} threads take {worst[1].median / seq:.2f} times the "
+                "sequential time; each extra thread costs a pthread_create and a join, which small chunks "
+                "cannot repay.")
+        if best_x > cores * 1.05:
+            text += (f" A speedup above {cores} again marks a shared machine (load averages at the start: "
+                     f"{t.context.get('load', 'not recorded')}), not parallel work.")
+        A.append(text)
     return f
 
 
@@ -584,6 +601,45 @@ def write_pdf(tables, path, elapsed):
     return path
 
 
+def write_summary(tables, path):
+    """A markdown digest for the README: the peers table and the findings, all from the CSVs."""
+    any_table = next(iter(tables.values()))
+    lines = [f"Machine: {sd.machine_line(any_table.context)}", ""]
+    summary = peer_summary(tables)
+    if summary:
+        lines += ["| scene | strength | course-exact, 1 thread | naive walk | libtcod FOV_SHADOW | naive / course | "
+                  "course / libtcod | libtcod pixels differing | 2-thread speedup (lights, columns) |",
+                  "|---|---|---|---|---|---|---|---|---|"]
+        for scene, strength, stats, diff in summary:
+            c = stats.get("course")
+            n = stats.get("naive")
+            l = stats.get("libtcod")
+            cells = [scene.replace(".png", ""), f"{strength:g}", fmt_s(c.median) if c else "-",
+                     fmt_s(n.median) if n else "-", fmt_s(l.median) if l else "-",
+                     fmt_x(n.median / c.median) if n and c else "-",
+                     f"{c.median / l.median:.2f}" if c and l else "-",
+                     f"{diff * 100:.2f}%" if diff is not None else "-"]
+            sp = []
+            for e in ("lights", "columns"):
+                one, two = stats.get(f"{e}1"), stats.get(f"{e}2")
+                sp.append(fmt_x(one.median / two.median) if one and two else "-")
+            cells.append(", ".join(sp))
+            lines.append("| " + " | ".join(cells) + " |")
+        by = {(sc, st): stats for sc, st, stats, _ in summary}
+        for sc, st in by:
+            if st == 42 and (sc, 1e5) in by and "course" in by[(sc, 1e5)] and "course" in by[(sc, st)]:
+                ratio = by[(sc, st)]["course"].median / by[(sc, 1e5)]["course"].median
+                lines.append("")
+                lines.append(f"{sc.replace('.png', '')}: strength 42 renders in {ratio * 100:.1f}% of the time of "
+                             "strength 1e5 (course-exact, 1 thread, medians).")
+        lines.append("")
+    f = findings(tables)
+    lines += ["Results:", ""] + [f"- {x}" for x in f["results"]]
+    with open(path, "w") as out:
+        out.write("\n".join(lines) + "\n")
+    return path
+
+
 def main():
     parser = argparse.ArgumentParser(description="Plots and the write-up of a timing study")
     parser.add_argument("--csv-dir", required=True, help="the folder tools/study wrote its CSVs into")
@@ -603,6 +659,7 @@ def main():
         return 1
     for path in write_pngs(tables, out):
         print(path)
+    print(write_summary(tables, os.path.join(out, "summary.md")))
     if not args.no_pdf:
         print(write_pdf(tables, os.path.join(out, "raycast_writeup.pdf"), args.elapsed))
     return 0

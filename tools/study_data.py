@@ -13,7 +13,8 @@ import statistics
 NUMERIC = {
     "width", "height", "lights", "density", "obstacle_fraction", "strength", "threads", "rep", "seconds",
     "pixels_per_second", "differing_fraction", "threads_started", "pairs_considered", "obstacle_pixels",
-    "culled_by_radius", "saturated", "adjacent", "clear_boxes", "walks", "steps", "shadowed",
+    "culled_by_radius", "saturated", "adjacent", "clear_boxes", "map_decided", "walks", "steps", "shadowed",
+    "map_cells",
     "prepare_seconds", "light_seconds", "shade_seconds", "elements", "sum", "expected",
 }
 

@@ -92,8 +92,8 @@ double seconds_of(F&& f) {
 const std::vector<std::string> kSweepColumns = {
     "sweep", "scene", "renderer", "engine", "width", "height", "lights", "layout", "density", "obstacle_fraction",
     "strength", "threads", "rep", "seconds", "pixels_per_second", "differing_fraction", "threads_started",
-    "pairs_considered", "obstacle_pixels", "culled_by_radius", "saturated", "adjacent", "clear_boxes", "walks",
-    "steps", "shadowed", "prepare_seconds", "light_seconds", "shade_seconds", "seed"};
+    "pairs_considered", "obstacle_pixels", "culled_by_radius", "saturated", "adjacent", "clear_boxes", "map_decided",
+    "walks", "steps", "shadowed", "map_cells", "prepare_seconds", "light_seconds", "shade_seconds", "seed"};
 
 // One thing to time on a configuration: a library engine or a peer.
 struct Measured {
@@ -149,15 +149,15 @@ std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double
     if (o.stats) {
         const RenderStats& s = *o.stats;
         for (const std::uint64_t v : {static_cast<std::uint64_t>(s.threads), s.pairs_considered, s.obstacle_pixels,
-                                      s.culled_by_radius, s.saturated, s.adjacent, s.clear_boxes, s.walks, s.steps,
-                                      s.shadowed}) {
+                                      s.culled_by_radius, s.saturated, s.adjacent, s.clear_boxes, s.map_decided,
+                                      s.walks, s.steps, s.shadowed, s.map_cells}) {
             r.push_back(std::to_string(v));
         }
         r.push_back(csv_number(s.prepare_seconds));
         r.push_back(csv_number(s.light_seconds));
         r.push_back(csv_number(s.shade_seconds));
     } else {
-        r.insert(r.end(), 13, "");  // a peer outside the library has no counters
+        r.insert(r.end(), 15, "");  // a peer outside the library has no counters
     }
     r.push_back(c.scene_file.empty() ? std::to_string(seed) : "");
     return r;

@@ -20,3 +20,20 @@ if(NOT EXISTS ${PROJECT_SOURCE_DIR}/src/apps/accuracy.cpp)
                    -DMODE=accuracy_absent -P ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.cmake)
   set_tests_properties(timing_smoke_accuracy_absent PROPERTIES LABELS timing TIMEOUT 60)
 endif()
+
+# The plotting tool on tiny study CSVs, where Debian's python has matplotlib
+# (tools/ run under /usr/bin/python3: the python3 first on PATH may not see it).
+find_program(RAYCASTER_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(RAYCASTER_DEBIAN_PYTHON)
+  execute_process(COMMAND ${RAYCASTER_DEBIAN_PYTHON} -c "import matplotlib" RESULT_VARIABLE no_matplotlib
+                  OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(RAYCASTER_DEBIAN_PYTHON AND no_matplotlib EQUAL 0)
+  add_test(NAME timing_smoke_plots
+           COMMAND ${CMAKE_COMMAND} -DTIMING=$<TARGET_FILE:timing> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke
+                   -DMODE=plots -DPYTHON=${RAYCASTER_DEBIAN_PYTHON} -DTOOLS=${PROJECT_SOURCE_DIR}/tools
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.cmake)
+  set_tests_properties(timing_smoke_plots PROPERTIES LABELS timing TIMEOUT 300)
+else()
+  message(STATUS "python3-matplotlib not found for /usr/bin/python3: the plotting smoke test is skipped")
+endif()

@@ -2,7 +2,8 @@
 # Usage: cmake -DTIMING=<timing binary> -DOUT=<scratch folder> -DMODE=<mode>
 #        [-DLIBTCOD=ON|OFF] -P check_csv.cmake
 # Modes: sweep (a tiny sweep), sum (the Task 0 lab), peers (naive and libtcod),
-# usage (bad options exit 2 naming the value), accuracy_absent.
+# usage (bad options exit 2 naming the value), accuracy_absent, plots (tiny
+# study CSVs through tools/plot_study.py; needs -DPYTHON= and -DTOOLS=).
 # Expected values are counted by hand from the options each mode passes.
 cmake_minimum_required(VERSION 3.22)
 
@@ -42,15 +43,15 @@ function(read_csv file out_header out_rows)
   set(${out_rows} "${rows}" PARENT_SCOPE)
 endfunction()
 
-set(sweep_header "sweep,scene,renderer,engine,width,height,lights,layout,density,obstacle_fraction,strength,threads,rep,seconds,pixels_per_second,differing_fraction,threads_started,pairs_considered,obstacle_pixels,culled_by_radius,saturated,adjacent,clear_boxes,walks,steps,shadowed,prepare_seconds,light_seconds,shade_seconds,seed")
+set(sweep_header "sweep,scene,renderer,engine,width,height,lights,layout,density,obstacle_fraction,strength,threads,rep,seconds,pixels_per_second,differing_fraction,threads_started,pairs_considered,obstacle_pixels,culled_by_radius,saturated,adjacent,clear_boxes,map_decided,walks,steps,shadowed,map_cells,prepare_seconds,light_seconds,shade_seconds,seed")
 set(number "^[0-9]+(\\.[0-9]+)?(e[-+][0-9]+)?$")
 
 # Field `index` of a |-separated row.
 function(field row index out)
   string(REPLACE "|" ";" fields "${row}")
   list(LENGTH fields n)
-  if(NOT n EQUAL 30)
-    fail("a row of ${n} fields, expected 30: ${row}")
+  if(NOT n EQUAL 32)
+    fail("a row of ${n} fields, expected 32: ${row}")
   endif()
   list(GET fields ${index} value)
   set(${out} "${value}" PARENT_SCOPE)
@@ -146,7 +147,7 @@ elseif(MODE STREQUAL "peers")
   foreach(row ${rows})
     field("${row}" 2 renderer)
     field("${row}" 15 differing)
-    field("${row}" 23 walks_or_empty)
+    field("${row}" 24 walks_or_empty)
     list(APPEND renderers ${renderer})
     if(renderer STREQUAL "libtcod")
       if(NOT differing MATCHES "${number}" OR NOT walks_or_empty STREQUAL "")
@@ -179,6 +180,50 @@ elseif(MODE STREQUAL "accuracy_absent")
   execute_process(COMMAND ${TIMING} --accuracy RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
   if(NOT rc EQUAL 2 OR NOT err MATCHES "accuracy study is not built")
     fail("--accuracy without accuracy.cpp: exit ${rc} (expected 2), stderr: ${err}")
+  endif()
+
+elseif(MODE STREQUAL "plots")
+  set(dir ${OUT}/plots)
+  file(REMOVE_RECURSE ${dir})
+  file(MAKE_DIRECTORY ${dir})
+  set(common --reps 2 --warmup 0 --no-progress)
+  set(runs
+      "threads|--sizes|24x24|--lights|2|--threads|1,2"
+      "size|--sizes|16x16,24x24|--lights|2|--threads|2"
+      "lights|--sizes|16x16|--lights|1,2|--threads|2"
+      "density|--sizes|16x16|--densities|0,0.2|--lights|2|--threads|2"
+      "cluster|--sizes|64x64|--lights|4|--layouts|assignment,cluster|--threads|2")
+  foreach(run ${runs})
+    string(REPLACE "|" ";" args "${run}")
+    list(POP_FRONT args name)
+    execute_process(COMMAND ${TIMING} ${args} ${common} --label ${name} --csv ${dir}/${name}.csv
+                    RESULT_VARIABLE rc ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0)
+      fail("${name}: exit ${rc}: ${err}")
+    endif()
+  endforeach()
+  execute_process(COMMAND ${TIMING} --sum --sum-elements 10000 --sum-threads 1,2 ${common} --csv ${dir}/sum.csv
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    fail("sum: exit ${rc}: ${err}")
+  endif()
+  execute_process(COMMAND ${PYTHON} ${TOOLS}/plot_study.py --csv-dir ${dir} --out ${dir}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    fail("plot_study.py: exit ${rc}: ${err}")
+  endif()
+  foreach(f time_vs_threads.png time_vs_size.png time_vs_lights.png time_vs_density.png speedup.png
+            cluster.png sum_lab.png summary.md raycast_writeup.pdf)
+    if(NOT EXISTS ${dir}/${f})
+      fail("plot_study.py did not write ${f}")
+    endif()
+  endforeach()
+  # The write-up: three pages, the four sections.
+  # (file(STRINGS) reads the binary PDF's text runs; a page object says /Type /Page.)
+  file(STRINGS ${dir}/raycast_writeup.pdf pages REGEX "/Type /Page([^s]|$)")
+  list(LENGTH pages n)
+  if(NOT n EQUAL 3)
+    fail("raycast_writeup.pdf has ${n} pages, expected 3")
   endif()
 
 else()
