@@ -316,8 +316,12 @@ def findings(tables):
         seq = sd.stat(sd.engine_rows(t, "sequential"))
         sp = speedups(t)
         one = {e: sd.stat(sd.engine_rows(t, e, threads=1.0)).median for e in ("lights", "columns")}
+        phases = {k: sd.stat(sd.engine_rows(t, "sequential"), k).median
+                  for k in ("prepare_seconds", "light_seconds", "shade_seconds")}
         R.append(f"Threads ({describe_config(t)}): sequential median {fmt_s(seq.median)} "
-                 f"(min {fmt_s(seq.min)}, max {fmt_s(seq.max)}, {seq.n} runs).")
+                 f"(min {fmt_s(seq.min)}, max {fmt_s(seq.max)}, {seq.n} runs); its phases: preparing "
+                 f"{fmt_s(phases['prepare_seconds'])}, lighting {fmt_s(phases['light_seconds'])}, shading "
+                 f"{fmt_s(phases['shade_seconds'])} (medians).")
         for e in ("lights", "columns"):
             best = max(sp[e], key=lambda p: p[1])
             at2 = [p for p in sp[e] if p[0] == 2]
@@ -423,10 +427,11 @@ def findings(tables):
             s = {lay: seq[lay] / sd.stat(sd.engine_rows(t, e, layout=lay)).median for lay in ("assignment", "cluster")}
             parts.append(f"{LABELS[e]} {fmt_x(s['assignment'])} spread, {fmt_x(s['cluster'])} clustered")
         A.append(f"Balance when lights cluster. At {threads} threads the speedups over sequential are: "
-                 + "; ".join(parts) + ". The column engine gives each thread a fixed block of columns; with "
-                 "the lights in a group near the left edge the per-column work is no longer even (walk lengths "
-                 "and shortcuts depend on the distance to the lights), so one block can finish early. The light "
-                 "engine splits lights, whose costs stay similar when they sit together.")
+                 + "; ".join(parts) + ". The column engine shares the columns between its threads; with the "
+                 "lights in a group near the left edge the work per column is no longer even (walk lengths, "
+                 "radius culling and shortcuts depend on the distance to the lights), so a thread given a fixed "
+                 "block far from the lights finishes early and waits. The light engine splits lights, whose "
+                 "costs stay similar when they sit together.")
     summary = peer_summary(tables)
     if summary:
         for scene, strength, stats, diff in summary:

@@ -102,6 +102,7 @@ struct Measured {
     int threads = 1;
     bool library = true;  // renders through raycaster::render (so must be course-exact)
     bool prune = true;
+    int reps = 1;  // measured repetitions
 };
 
 struct Outcome {
@@ -176,8 +177,12 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
     const long cores = sysconf(_SC_NPROCESSORS_ONLN);
     const std::vector<PlannedConfig> plan = make_plan(options, cores > 0 ? static_cast<int>(cores) : 1);
     std::size_t total = 0;
+    const bool has_naive = std::find(options.peers.begin(), options.peers.end(), Peer::naive) != options.peers.end();
+    const int naive_reps = options.naive_reps > 0 ? options.naive_reps : options.reps;
     for (const PlannedConfig& p : plan) {
-        total += (p.runs.size() + p.peers.size()) * static_cast<std::size_t>(options.warmup + options.reps);
+        const std::size_t others = p.runs.size() + p.peers.size() - (has_naive ? 1 : 0);
+        total += others * static_cast<std::size_t>(options.warmup + options.reps);
+        if (has_naive) total += static_cast<std::size_t>(options.warmup + naive_reps);
     }
     Progress progress(total, options.progress);
     bool all_exact = true;
@@ -212,10 +217,12 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
         const double fraction = obstacle_fraction(scene);
 
         std::vector<Measured> measured;
-        for (const PlannedRun& r : p.runs) measured.push_back({"course", r.engine, r.threads, true, true});
+        for (const PlannedRun& r : p.runs) measured.push_back({"course", r.engine, r.threads, true, true, options.reps});
         for (const Peer peer : p.peers) {
-            if (peer == Peer::naive) measured.push_back({"naive", Engine::sequential, 1, true, false});
-            if (peer == Peer::libtcod) measured.push_back({"libtcod", Engine::sequential, 1, false, true});
+            if (peer == Peer::naive) measured.push_back({"naive", Engine::sequential, 1, true, false, naive_reps});
+            if (peer == Peer::libtcod) {
+                measured.push_back({"libtcod", Engine::sequential, 1, false, true, options.reps});
+            }
         }
 
         try {
@@ -242,8 +249,13 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
                     progress.advance(describe(c));
                 }
             }
-            for (int rep = 0; rep < options.reps; ++rep) {
+            const int most = std::max_element(measured.begin(), measured.end(), [](const Measured& a,
+                                                                                     const Measured& b) {
+                                 return a.reps < b.reps;
+                             })->reps;
+            for (int rep = 0; rep < most; ++rep) {
                 for (const Measured& m : measured) {
+                    if (rep >= m.reps) continue;
                     const Outcome o = render_once(m, scene, lights);
                     csv.row(row_of(c, scene, fraction, m, rep, o, check(m, o), options.seed));
                     progress.advance(describe(c));

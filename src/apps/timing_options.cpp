@@ -123,6 +123,7 @@ std::string timing_usage() {
            "  --scene FILE.png       measure this scene instead of generated ones (repeatable)\n"
            "  --peer P,...           also measure naive (prune off) and/or libtcod (FOV_SHADOW)\n"
            "  --reps N               measured runs per configuration (default 5)\n"
+           "  --naive-reps N         measured runs of the naive peer, which takes seconds (default: --reps)\n"
            "  --warmup N             unmeasured runs before them (default 1)\n"
            "  --seed N               seed of the generated scenes (default 1)\n"
            "  --label NAME           the CSV's sweep column (default custom)\n"
@@ -230,6 +231,8 @@ TimingOptions parse_timing_options(const std::vector<std::string>& args) {
             }
         } else if (name == "--reps") {
             o.reps = parse_int(take(), name, 1);
+        } else if (name == "--naive-reps") {
+            o.naive_reps = parse_int(take(), name, 1);
         } else if (name == "--warmup") {
             o.warmup = parse_int(take(), name, 0);
         } else if (name == "--seed") {

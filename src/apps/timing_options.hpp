@@ -48,6 +48,7 @@ struct TimingOptions {
     std::vector<Peer> peers;           // --peer naive|libtcod (repeatable or a list)
     std::string label;                 // --label NAME: the CSV's sweep column ("custom" when empty)
     int reps = 5;                      // --reps N (>= 1): measured runs per configuration
+    int naive_reps = 0;                // --naive-reps N (>= 1): runs of the slow naive peer; 0: as --reps
     int warmup = 1;                    // --warmup N (>= 0): unmeasured runs before them
     std::uint64_t seed = 1;            // --seed N: the generated scenes' seed
     std::string csv;                   // --csv FILE; empty: stdout
