@@ -127,7 +127,42 @@ void CourseKernel::merge(LightBuffer& into, const LightBuffer& from) const {
     static_cast<CourseBuffer&>(into).add(static_cast<const CourseBuffer&>(from));
 }
 
-void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer& buffer, RenderStats& totals) const {
+namespace {
+
+// With pruning, a light whose rays to its receivers meet no obstacle lights every
+// open pixel; otherwise a shadow map decides most pixels without walking.
+struct CourseSetup final : LightSetup {
+    bool clear = false;
+    std::optional<CourseShadowMap> map;
+};
+
+}  // namespace
+
+std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& prepared, Box receivers,
+                                                        RenderStats& stats) const {
+    if (!prune_ || prepared.max_d2 < 0 || receivers.empty()) return nullptr;
+    const PixelLocation from = prepared.light.position;
+    auto plan = std::make_unique<CourseSetup>();
+    const Box span = receivers.unite(Box{from.x, from.y, from.x + 1, from.y + 1});
+    plan->clear = obstacles_.clear(Box{span.x0 - 1, span.y0 - 1, span.x1 + 1, span.y1 + 1});
+    if (!plan->clear) {
+        plan->map.emplace(obstacles_, from, receivers);
+        stats.map_cells += plan->map->cells();
+    }
+    return plan;
+}
+
+std::unique_ptr<const LightSetup> CourseKernel::plan(const PreparedLight& prepared, RenderStats& stats) const {
+    return plan_for(prepared, reach(prepared), stats);
+}
+
+void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer& buffer, RenderStats& stats) const {
+    const auto own = plan_for(prepared, region.intersect(reach(prepared)), stats);
+    light(prepared, own.get(), region, buffer, stats);
+}
+
+void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_plan, Box region,
+                         LightBuffer& buffer, RenderStats& totals) const {
     auto& acc = static_cast<CourseBuffer&>(buffer);
     const Light& light = prepared.light;
     const PixelLocation from = light.position;
@@ -139,16 +174,9 @@ void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer&
     // and would keep the compiler from holding them in registers.
     RenderStats stats;
     std::uint64_t steps = 0;
-
-    // With pruning, a light whose rays to this box meet no obstacle lights every
-    // open pixel; otherwise a shadow map decides most pixels without walking.
-    const Box span = box.unite(Box{from.x, from.y, from.x + 1, from.y + 1});
-    const bool clear = prune_ && obstacles_.clear(Box{span.x0 - 1, span.y0 - 1, span.x1 + 1, span.y1 + 1});
-    std::optional<CourseShadowMap> map;
-    if (prune_ && !clear) {
-        map.emplace(obstacles_, from, box);
-        stats.map_cells += map->cells();
-    }
+    const auto* plan = static_cast<const CourseSetup*>(light_plan);
+    const bool clear = plan && plan->clear;
+    const CourseShadowMap* map = plan && plan->map ? &*plan->map : nullptr;
 
     for (int y = box.y0; y < box.y1; ++y) {
         const std::int64_t dy = y - from.y;

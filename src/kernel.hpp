@@ -145,6 +145,13 @@ private:
     std::vector<Cell> cells_;
 };
 
+// Work for one light that does not depend on the region being lit (a shadow map,
+// say): built once by Kernel::plan and shared read-only by every thread.
+class LightSetup {
+public:
+    virtual ~LightSetup() = default;
+};
+
 // What one light does to one box of pixels, and how the result is shaded: the
 // only place that decides what a pixel receives. Engines call it from any number
 // of threads at once, each on its own buffer or its own region, so implementations
@@ -159,6 +166,15 @@ public:
     virtual Box reach(const PreparedLight& light) const = 0;
     // Adds what `light` gives to the pixels of `region` (inside buf's box) into buf.
     virtual void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const = 0;
+    // The light's region-independent work, for engines that light one light over
+    // several regions; nullptr when the kernel has none.
+    virtual std::unique_ptr<const LightSetup> plan(const PreparedLight&, RenderStats&) const { return nullptr; }
+    // As light() above, reusing `plan` (from plan(light), or nullptr).
+    virtual void light(const PreparedLight& light, const LightSetup* plan, Box region, LightBuffer& buf,
+                       RenderStats& stats) const {
+        (void)plan;
+        this->light(light, region, buf, stats);
+    }
     // Adds `from` into `into` over their overlap. Order-free.
     virtual void merge(LightBuffer& into, const LightBuffer& from) const = 0;
     // Writes the final colour of every pixel of `region` (inside buf's box) to out.
@@ -178,10 +194,16 @@ public:
     std::unique_ptr<LightBuffer> make_buffer(Box box) const override;
     Box reach(const PreparedLight& light) const override;
     void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
+    std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;
+    void light(const PreparedLight& light, const LightSetup* plan, Box region, LightBuffer& buf,
+               RenderStats& stats) const override;
     void merge(LightBuffer& into, const LightBuffer& from) const override;
     void shade(const LightBuffer& buf, Box region, Image& out) const override;
 
 private:
+    // The plan for rays from `light` to `receivers` (within its reach).
+    std::unique_ptr<const LightSetup> plan_for(const PreparedLight& light, Box receivers, RenderStats& stats) const;
+
     const Image& scene_;
     const ObstacleMap& obstacles_;
     bool prune_;
