@@ -19,19 +19,36 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     Image out(job.image.x1, job.image.y1);
     std::vector<RenderStats> per_thread(threads);
     const std::vector<Box> boxes = reaches(job);
-    // First each light's region-independent work (its shadow map), shared out
-    // among the threads by light, so no column block repeats it.
-    std::vector<std::unique_ptr<const LightSetup>> plans(job.lights.size());
-    run_on_threads(threads, [&](std::size_t t) {
-        const Range mine = split(job.lights.size(), threads, t);
-        for (std::size_t i = mine.begin; i < mine.end; ++i) plans[i] = job.kernel.plan(job.lights[i], per_thread[t]);
-    });
+    // Each light's region-independent setup (its shadow map) is built once, by the
+    // first block that needs it, and shared: block t visits the lights starting
+    // at its own offset, so the blocks build different lights' maps at the same
+    // time. Visiting order does not matter: the buffer's addition is order-free.
+    struct Shared {
+        PthreadMutex mutex;
+        bool built = false;
+        std::unique_ptr<const LightSetup> setup;
+    };
+    const std::size_t count = job.lights.size();
+    std::vector<Shared> setups(count);
     run_on_threads(threads, [&](std::size_t t) {
         const Range mine = split(width, threads, t);
         const Box columns{static_cast<int>(mine.begin), 0, static_cast<int>(mine.end), job.image.y1};
         const auto buffer = job.kernel.make_buffer(columns);
-        for (std::size_t i = 0; i < job.lights.size(); ++i) {
-            job.kernel.light(job.lights[i], plans[i].get(), columns, *buffer, per_thread[t]);
+        const std::size_t first = split(count, threads, t).begin;
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::size_t i = (first + k) % count;
+            const PreparedLight& light = job.lights[i];
+            if (boxes[i].intersect(columns).empty()) continue;
+            const LightSetup* setup;
+            {
+                PthreadMutex::Lock lock(setups[i].mutex);
+                if (!setups[i].built) {
+                    setups[i].setup = job.kernel.plan(light, per_thread[t]);
+                    setups[i].built = true;
+                }
+                setup = setups[i].setup.get();
+            }
+            job.kernel.light(light, setup, columns, *buffer, per_thread[t]);
         }
         shade_reached(job, *buffer, boxes, columns, out);
     });
