@@ -56,6 +56,10 @@ def fmt_strength(strength):
     return f"{strength:.3g}".replace("e+0", "e").replace("e+", "e")
 
 
+def threads_text(n):
+    return "1 thread" if int(n) == 1 else f"{int(n)} threads"
+
+
 def fmt_x(ratio):
     return f"{ratio:.2f}x" if ratio < 10 else f"{ratio:.0f}x"
 
@@ -449,18 +453,18 @@ def findings(tables):
         seq = sd.stat(t.select(mode="sequential")).median
         pts = sd.series(t.select(mode="parallel"), "threads")
         best = min(pts, key=lambda p: p[1].median)
-        worst = max(pts, key=lambda p: p[1].median)
+        worst = pts[-1]  # the most threads
         ok = all(r["correct"] == "true" for r in t.rows)
-        R.append(f"Task 0 ({int(t.rows[0]['elements']):,} integers): sequential {fmt_s(seq)}; best parallel "
-                 f"{fmt_s(best[1].median)} at {int(best[0])} threads ({fmt_x(seq / best[1].median)}), slowest "
-                 f"{fmt_s(worst[1].median)} at {int(worst[0])} threads; {len(t.rows)} sums, "
+        R.append(f"Task 0 ({int(t.rows[0]['elements']):,} integers): sequential {fmt_s(seq)}; fastest parallel "
+                 f"{fmt_s(best[1].median)} with {threads_text(best[0])} ({fmt_x(seq / best[1].median)}); "
+                 f"{fmt_s(worst[1].median)} with {threads_text(worst[0])}; {len(t.rows)} sums, "
                  + ("all equal to the closed form." if ok else "SOME WRONG."))
         cores = int(t.context.get("cores", cores))
         best_x = seq / best[1].median
-        text = (f"Task 0, the array sum, is a memory-bound loop: at best {fmt_x(best_x)} with {int(best[0])} "
-                f"threads on {cores} cores, and {int(worst[0])} threads take {worst[1].median / seq:.2f} times the "
-                "sequential time; each extra thread costs a pthread_create and a join, which small chunks "
-                "cannot repay.")
+        text = (f"Task 0, the array sum, is a memory-bound loop: at best {fmt_x(best_x)} with "
+                f"{threads_text(best[0])} on {cores} cores, and {threads_text(worst[0])} take "
+                f"{worst[1].median / seq:.2f} times the sequential time; each extra thread costs a "
+                "pthread_create and a join, which small chunks cannot repay.")
         if best_x > cores * 1.05:
             text += (f" A speedup above {cores} again marks a shared machine (load averages at the start: "
                      f"{t.context.get('load', 'not recorded')}), not parallel work.")

@@ -105,4 +105,5 @@ def machine_line(context):
     """The machine and the build, for captions."""
     return (f"{context.get('cpu', 'unknown CPU')}, {context.get('cores', '?')} cores; "
             f"{context.get('compiler', '?')} {context.get('build_type', '?')}; "
-            f"commit {context.get('commit', 'unknown')}; {context.get('date', '?')}")
+            f"commit {context.get('commit', 'unknown')}; {context.get('date', '?')}; "
+            f"load average {context.get('load', '?').split(' ')[0]} at the start")
