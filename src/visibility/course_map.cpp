@@ -12,7 +12,20 @@ namespace {
 // a decision closer than this to a boundary is left to the walk.
 constexpr double kAngleMargin = 1e-9;
 constexpr double kDistanceSlack = 1e-9;
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+// At most this many bins per quadrant (8 bytes each): enough to separate rays
+// to pixels 2,000 apart.
+constexpr int kMaxBins = 1 << 15;
+
+// The largest float not above v, and the smallest float not below it.
+float round_down(double v) {
+    const float f = static_cast<float>(v);
+    return static_cast<double>(f) > v ? std::nextafter(f, 0.0f) : f;
+}
+float round_up(double v) {
+    const float f = static_cast<float>(v);
+    return static_cast<double>(f) < v ? std::nextafter(f, kInfinity) : f;
+}
 
 int quadrant_index(int sx, int sy) { return (sx < 0 ? 1 : 0) + (sy < 0 ? 2 : 0); }
 
@@ -37,7 +50,7 @@ CourseShadowMap::CourseShadowMap(const ObstacleMap& obstacles, PixelLocation lig
     while (down_ < area.y1 && !obstacles.solid_unchecked(light.x, down_)) ++down_;
 
     const int reach = std::max({light.x - area.x0, area.x1 - light.x, light.y - area.y0, area.y1 - light.y});
-    bins_ = std::max(64, 16 * reach);
+    bins_ = std::clamp(16 * reach, 64, kMaxBins);
     for (Quadrant& q : quadrants_) {
         q.first_touch2.assign(static_cast<std::size_t>(bins_), kInfinity);
         q.blocked2.assign(static_cast<std::size_t>(bins_), kInfinity);
@@ -77,8 +90,8 @@ void CourseShadowMap::enter_cell(int cx, int cy) {
             // the clipped square spans [t(u1, vc), t(uc, v1)].
             const double tmin = vc / (u1 + vc);
             const double tmax = v1 / (uc + v1);
-            const double near2 = uc * uc + vc * vc;
-            const double far2 = static_cast<double>(u1) * u1 + static_cast<double>(v1) * v1;
+            const float near2 = round_down(uc * uc + vc * vc);
+            const float far2 = round_up(static_cast<double>(u1) * u1 + static_cast<double>(v1) * v1);
             Quadrant& q = quadrants_[quadrant_index(sx, sy)];
 
             const int t0 = std::max(0, static_cast<int>(std::floor((tmin - kAngleMargin) * n)));

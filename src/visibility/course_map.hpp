@@ -52,8 +52,10 @@ public:
 
 private:
     struct Quadrant {
-        std::vector<double> first_touch2;  // per bin: squared distance of the nearest obstacle touching it
-        std::vector<double> blocked2;      // per bin: squared far-corner distance of the nearest cell spanning it
+        // Squared distances, stored as float to halve the map's memory and rounded
+        // the safe way: first_touch2 down, blocked2 up.
+        std::vector<float> first_touch2;  // per bin: the nearest obstacle touching it
+        std::vector<float> blocked2;      // per bin: the far corner of the nearest cell spanning it
     };
 
     void enter_cell(int cx, int cy);
