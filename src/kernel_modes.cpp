@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -82,7 +81,6 @@ struct SamplePattern {
     std::vector<SubPoint> pixel_offsets;  // N x N, from the pixel's top-left corner
     std::vector<SubPoint> light_offsets;  // from the light pixel's top-left corner
     std::size_t pairs = 0;                // pairs per (pixel, light)
-    std::size_t stride = 1;               // pair p uses light sample (p * stride) % light count
     Box light_cells;                      // cells holding light samples, relative to the light's cell
 };
 
@@ -99,25 +97,48 @@ SamplePattern make_pattern(int n, double radius) {
     if (radius == 0) {
         s.light_offsets.push_back({centre, centre});
     } else {
-        // A stratified M x M grid over the disk's bounding square, keeping the points
-        // inside the disk: deterministic and decided in integers once R is rounded.
-        const int mm = std::max(n, 4);
-        const auto big_r = static_cast<std::int64_t>(std::llround(radius * static_cast<double>(s.q)));
+        // M x M stratified points of the square mapped onto the disk by the concentric
+        // (equal-area) map, so every stratum carries the same weight. M = 2N (4 for
+        // N = 1): the light is sampled more finely than the pixel, and M^2 is a
+        // multiple of N^2, so the M^2 pairs use every pixel sample equally often.
+        const int mm = n == 1 ? 4 : 2 * n;
+        const double big_r = radius * static_cast<double>(s.q);
+        constexpr double quarter_pi = 0.78539816339744830962;
         for (int j = 0; j < mm; ++j) {
             for (int i = 0; i < mm; ++i) {
-                const std::int64_t ox = make_odd((2 * i + 1 - mm) * big_r / mm);
-                const std::int64_t oy = make_odd((2 * j + 1 - mm) * big_r / mm);
-                if (ox * ox + oy * oy <= big_r * big_r) s.light_offsets.push_back({centre + ox, centre + oy});
+                const double u = static_cast<double>(2 * i + 1 - mm) / mm;
+                const double v = static_cast<double>(2 * j + 1 - mm) / mm;
+                double r, phi;
+                if (u == 0 && v == 0) {
+                    r = 0, phi = 0;  // the centre (odd M)
+                } else if (std::fabs(u) > std::fabs(v)) {
+                    r = u, phi = quarter_pi * (v / u);
+                } else {
+                    r = v, phi = 2 * quarter_pi - quarter_pi * (u / v);
+                }
+                // The positions are computed in floating point once; what they see is
+                // then decided in integers.
+                const std::int64_t ox = make_odd(std::llround(big_r * r * std::cos(phi)));
+                const std::int64_t oy = make_odd(std::llround(big_r * r * std::sin(phi)));
+                s.light_offsets.push_back({centre + ox, centre + oy});
             }
         }
-        if (s.light_offsets.empty()) s.light_offsets.push_back({centre + 1, centre + 1});
     }
     const std::size_t k = s.light_offsets.size();
-    s.pairs = std::max(s.pixel_offsets.size(), k);
-    // A stride near 0.618 k, coprime with k, spreads successive pixel samples over
-    // distant light samples (a fixed, deterministic decorrelation).
-    s.stride = std::max<std::size_t>(1, k * 618 / 1000);
-    while (std::gcd(s.stride, k) != 1) ++s.stride;
+    s.pairs = std::max(s.pixel_offsets.size(), k);  // k is 1 or a multiple of N^2
+    // Pair p uses pixel sample p % N^2 and light sample p: shuffle the light samples
+    // once, by a fixed Fisher-Yates with an integer hash, so that a pixel sample's
+    // place in its pixel does not correlate with its light sample's place in the disk
+    // (a correlation would bias penumbrae). Fixed, so every pixel and every run pairs
+    // alike.
+    std::uint64_t state = 0x9E3779B97F4A7C15ull;
+    const auto next = [&state] {  // splitmix64
+        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    };
+    for (std::size_t i = k; i > 1; --i) std::swap(s.light_offsets[i - 1], s.light_offsets[next() % i]);
     const auto floor_div = [](std::int64_t a, std::int64_t q) { return a >= 0 ? a / q : -((-a + q - 1) / q); };
     Box cells{0, 0, 0, 0};
     for (const SubPoint& o : s.light_offsets) {
@@ -342,7 +363,7 @@ void ModesKernel::light_sampled(const PreparedLight& prepared, const LightPlan& 
             double k_sum = 0;  // summed in pair order: the same for every engine and thread
             for (std::size_t i = 0; i < pattern.pairs; ++i) {
                 const SubPoint po = pattern.pixel_offsets[i % pixel_count];
-                const SubPoint lo = pattern.light_offsets[(i * pattern.stride) % light_count];
+                const SubPoint lo = pattern.light_offsets[i % light_count];
                 const SubPoint a{std::int64_t{from.x} * q + lo.x, std::int64_t{from.y} * q + lo.y};
                 const SubPoint b{std::int64_t{x} * q + po.x, std::int64_t{y} * q + po.y};
                 if (check && !exact_segment_clear(obstacles_, a, b, q, from, counts)) continue;

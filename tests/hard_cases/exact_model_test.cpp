@@ -258,5 +258,46 @@ TEST(ExactRandom, RendersAgreeWithIndependentRenderer) {
     }
 }
 
+
+// Lights at every corner and on every edge pixel of asymmetric scenes (a light may
+// stand on an obstacle: its own cell never blocks it). Each is rendered alone in
+// exact mode and compared bit for bit with the independent renderer; the sampled
+// and area-light modes must agree across engines there too.
+TEST(ExactBorders, LightsAtEveryCornerAndEdge) {
+    hard::Rng rng(31);
+    for (int s = 0; s < hard::scaled(12); ++s) {
+        const int w = rng.between(1, 11), h = rng.between(1, 9);
+        const Image scene = hard::random_scene(rng, w, h, 30);
+        std::vector<PixelLocation> border;
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                if (x == 0 || y == 0 || x == w - 1 || y == h - 1) border.push_back({x, y});
+            }
+        }
+        for (const PixelLocation at : border) {
+            const Light light = hard::light_at(at.x, at.y, {230, 120, 40}, 30);
+            Image want(w, h);
+            for (int y = 0; y < h; ++y) {
+                for (int x = 0; x < w; ++x) {
+                    if (is_obstacle(scene.at(x, y)) || !independent_visible(scene, at, {x, y})) continue;
+                    const std::int64_t dx = x - at.x, dy = y - at.y;
+                    want.at(x, y) = shade(contribution(light.color, falloff(dx * dx + dy * dy, 30)), scene.at(x, y));
+                }
+            }
+            RenderOptions o;
+            o.visibility = Visibility::exact;
+            ASSERT_TRUE(testing::same_image(want, render(scene, {light}, o)))
+                << "scene " << s << " (" << w << "x" << h << "), light (" << at.x << "," << at.y << ")";
+            o.shading = Shading::precise;
+            o.samples = 2;
+            Light area = light;
+            area.radius = 1.5;
+            const Image sampled = render(scene, {area}, o);
+            o.engine = Engine::columns, o.max_threads = 3;
+            ASSERT_TRUE(testing::same_image(sampled, render(scene, {area}, o))) << "area light at a border";
+        }
+    }
+}
+
 }  // namespace
 }  // namespace raycaster

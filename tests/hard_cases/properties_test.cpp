@@ -1,0 +1,194 @@
+// Properties of the accuracy modes over thousands of random scenes (fixed seeds):
+// mirror and transpose symmetry, reciprocity, monotonicity, agreement of every
+// engine and thread count, pruning that changes nothing, and the structure that
+// simulates only what a scene calls for.
+#include <gtest/gtest.h>
+
+#include "hard_support.hpp"
+#include "kernel.hpp"
+#include "raycaster/render.hpp"
+#include "test_support.hpp"
+#include "visibility/exact.hpp"
+#include "visibility/fast.hpp"
+
+namespace raycaster {
+namespace {
+
+RenderOptions mode(Visibility v, Shading s, int n = 1) {
+    RenderOptions o;
+    o.visibility = v, o.shading = s, o.samples = n;
+    return o;
+}
+
+// Modes whose rule is symmetric by construction (no area lights: their sample
+// pattern is fixed in the image's orientation).
+std::vector<RenderOptions> symmetric_modes() {
+    return {mode(Visibility::exact, Shading::course), mode(Visibility::exact, Shading::precise),
+            mode(Visibility::fast, Shading::course), mode(Visibility::fast, Shading::precise),
+            mode(Visibility::exact, Shading::precise, 2)};
+}
+
+TEST(Symmetry, MirrorAndTransposeCommuteWithRendering) {
+    hard::Rng rng(11);
+    const int scenes = hard::scaled(1000);
+    for (int s = 0; s < scenes; ++s) {
+        const int w = rng.between(1, 13), h = rng.between(1, 13);
+        const Image scene = hard::random_scene(rng, w, h, rng.between(0, 50));
+        const std::vector<Light> lights = hard::random_lights(rng, scene, rng.between(1, 3));
+        for (const RenderOptions& o : symmetric_modes()) {
+            if (o.samples > 1 && s % 10 != 0) continue;  // samples: every tenth scene
+            const Image out = render(scene, lights, o);
+            ASSERT_TRUE(testing::same_image(hard::mirrored(out),
+                                            render(hard::mirrored(scene), hard::mirrored(lights, w), o)))
+                << "mirror, scene " << s << ", " << visibility_name(o.visibility) << "/" << shading_name(o.shading)
+                << "/" << o.samples;
+            ASSERT_TRUE(testing::same_image(hard::transposed(out),
+                                            render(hard::transposed(scene), hard::transposed(lights), o)))
+                << "transpose, scene " << s << ", " << visibility_name(o.visibility) << "/" << shading_name(o.shading)
+                << "/" << o.samples;
+        }
+    }
+}
+
+TEST(Reciprocity, ExactVisibilityIsReciprocalBetweenOpenPixels) {
+    hard::Rng rng(12);
+    const int scenes = hard::scaled(2000);
+    for (int s = 0; s < scenes; ++s) {
+        const int w = rng.between(1, 20), h = rng.between(1, 20);
+        const Image scene = hard::random_scene(rng, w, h, rng.between(0, 50));
+        const detail::ObstacleMap map(scene);
+        for (int i = 0; i < 30; ++i) {
+            const PixelLocation a{rng.between(0, w - 1), rng.between(0, h - 1)};
+            const PixelLocation b{rng.between(0, w - 1), rng.between(0, h - 1)};
+            if (map.solid(a.x, a.y) || map.solid(b.x, b.y)) continue;
+            detail::VisibilityCounts c;
+            ASSERT_EQ(detail::exact_visible(map, a, b, c), detail::exact_visible(map, b, a, c))
+                << "scene " << s << ": (" << a.x << "," << a.y << ") <-> (" << b.x << "," << b.y << ")";
+        }
+    }
+}
+
+bool no_brighter(const Image& before, const Image& after) {
+    for (std::size_t i = 0; i < before.pixels().size(); ++i) {
+        const Color a = before.pixels()[i], b = after.pixels()[i];
+        if (b.r > a.r || b.g > a.g || b.b > a.b) return false;
+    }
+    return true;
+}
+
+TEST(Monotonicity, AnObstacleNeverBrightensALightNeverDarkens) {
+    hard::Rng rng(13);
+    const int scenes = hard::scaled(1000);
+    const std::vector<RenderOptions> modes = {mode(Visibility::exact, Shading::course),
+                                              mode(Visibility::exact, Shading::precise),
+                                              mode(Visibility::exact, Shading::precise, 2)};
+    for (int s = 0; s < scenes; ++s) {
+        const int w = rng.between(2, 14), h = rng.between(2, 14);
+        const Image scene = hard::random_scene(rng, w, h, rng.between(0, 40));
+        std::vector<Light> lights = hard::random_lights(rng, scene, rng.between(1, 3));
+        if (s % 4 == 0) lights[0].radius = 0.5 * rng.between(1, 4);  // area lights too
+        Image blocked = scene;
+        blocked.at(rng.between(0, w - 1), rng.between(0, h - 1)) = kBlack;
+        std::vector<Light> more = lights;
+        more.push_back(hard::light_at(rng.between(0, w - 1), rng.between(0, h - 1), hard::palette(s), 50));
+        for (const RenderOptions& o : modes) {
+            if (o.samples > 1 && s % 5 != 0) continue;
+            const Image base = render(scene, lights, o);
+            ASSERT_TRUE(no_brighter(base, render(blocked, lights, o))) << "obstacle added, scene " << s;
+            ASSERT_TRUE(no_brighter(render(scene, more, o), base)) << "light added, scene " << s;
+        }
+    }
+}
+
+// Every engine, several thread counts, with and without pruning: the same bits.
+TEST(Engines, AllAgreeInEveryMode) {
+    hard::Rng rng(14);
+    const int scenes = hard::scaled(60);
+    const std::vector<RenderOptions> modes = {
+        mode(Visibility::course, Shading::precise),  mode(Visibility::fast, Shading::course),
+        mode(Visibility::fast, Shading::precise),    mode(Visibility::exact, Shading::course),
+        mode(Visibility::exact, Shading::precise),   mode(Visibility::exact, Shading::course, 3),
+        mode(Visibility::exact, Shading::precise, 4)};
+    for (int s = 0; s < scenes; ++s) {
+        const int w = rng.between(1, 30), h = rng.between(1, 30);
+        const Image scene = hard::random_scene(rng, w, h, rng.between(0, 40));
+        std::vector<Light> lights = hard::random_lights(rng, scene, rng.between(1, 6));
+        lights[0].radius = 0.25 * rng.between(0, 12);
+        for (RenderOptions o : modes) {
+            const Image want = render(scene, lights, o);
+            for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
+                for (int threads : {1, 2, 3, 7}) {
+                    for (bool prune : {true, false}) {
+                        o.engine = e, o.max_threads = threads, o.prune = prune;
+                        ASSERT_TRUE(testing::same_image(want, render(scene, lights, o)))
+                            << "scene " << s << ", " << visibility_name(o.visibility) << "/"
+                            << shading_name(o.shading) << "/" << o.samples << ", " << engine_name(e) << " x"
+                            << threads << ", prune " << prune;
+                    }
+                }
+            }
+        }
+    }
+}
+
+// Simulate only what the scene calls for, observed through RenderStats: without
+// obstacles no visibility code runs (no traversal, no step, no shortcut test);
+// with samples 1 and radius 0 at most one traversal per pair; sampling only when
+// asked for.
+TEST(Structure, NoVisibilityWorkWithoutObstaclesNoSamplingWithoutSamples) {
+    const Image open(20, 15, kWhite);
+    const std::vector<Light> lights = {hard::light_at(3, 4, kWhite, 80), hard::light_at(15, 9, {10, 200, 30}, 40, 2.0)};
+    for (const RenderOptions& o : {mode(Visibility::exact, Shading::precise), mode(Visibility::fast, Shading::course),
+                                   mode(Visibility::course, Shading::precise), mode(Visibility::exact, Shading::precise, 4)}) {
+        RenderStats st;
+        render(open, lights, o, &st);
+        EXPECT_EQ(st.walks, 0u) << visibility_name(o.visibility) << " " << o.samples;
+        EXPECT_EQ(st.steps, 0u);
+        EXPECT_EQ(st.clear_boxes, 0u) << "not even the obstacle-free-box test";
+        EXPECT_GT(st.pairs_considered, 0u);
+    }
+    Image walled = open;
+    for (int y = 0; y < 15; ++y) walled.at(10, y) = kBlack;
+    const std::vector<Light> point = {hard::light_at(3, 4, kWhite, 80)};
+    RenderStats one, sampled;
+    render(walled, point, mode(Visibility::exact, Shading::precise), &one);
+    EXPECT_GT(one.walks, 0u);
+    EXPECT_LE(one.walks, one.pairs_considered) << "one traversal per pair at most";
+    render(walled, point, mode(Visibility::exact, Shading::precise, 3), &sampled);
+    EXPECT_GT(sampled.walks, 4 * one.walks) << "9 samples per pair";
+}
+
+// Fast visibility, by hand. From L = (0, 0) to P = (4, 2) the centre line meets
+// column 3 at y = 2 * 3 / 4 = 1.5: halfway between rows 1 and 2. To (3, 3) it runs
+// through the diagonal neighbour (2, 2) alone.
+TEST(Fast, PredecessorsByHand) {
+    auto p = detail::fast_predecessors({0, 0}, {4, 2});
+    EXPECT_EQ(p.a, (PixelLocation{3, 1}));
+    EXPECT_EQ(p.b, (PixelLocation{3, 2}));
+    EXPECT_EQ(p.weight_b * 2, p.denominator);
+    p = detail::fast_predecessors({0, 0}, {3, 3});
+    EXPECT_EQ(p.a, (PixelLocation{2, 2}));
+    EXPECT_EQ(p.weight_b, 0);
+    p = detail::fast_predecessors({5, 5}, {5, 0});  // straight up
+    EXPECT_EQ(p.a, (PixelLocation{5, 1}));
+    EXPECT_EQ(p.weight_b, 0);
+    p = detail::fast_predecessors({5, 5}, {1, 8});  // |dx| = 4, |dy| = 3: column 2 at y = 5 + 3 * 3 / 4 = 7.25
+    EXPECT_EQ(p.a, (PixelLocation{2, 7}));
+    EXPECT_EQ(p.b, (PixelLocation{2, 8}));
+    EXPECT_EQ(p.weight_b * 4, p.denominator);
+}
+
+// A wall across the whole scene stops fast visibility completely: every chain of
+// predecessors moves one column (or row) at a time and one row (column) at most, so
+// it cannot pass a full column without entering it.
+TEST(Fast, FullWallBlocksEverything) {
+    Image scene(30, 20, kWhite);
+    for (int y = 0; y < 20; ++y) scene.at(17, y) = kBlack;
+    const Image out = render(scene, {hard::light_at(4, 11, kWhite, 1e6)}, mode(Visibility::fast, Shading::course));
+    for (int y = 0; y < 20; ++y) {
+        for (int x = 0; x < 30; ++x) EXPECT_EQ(out.at(x, y) != kBlack, x < 17) << x << "," << y;
+    }
+}
+
+}  // namespace
+}  // namespace raycaster
