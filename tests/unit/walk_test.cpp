@@ -216,6 +216,30 @@ TEST(Step, JustMissingACornerIsNotSnapped) {
     EXPECT_EQ(p.y, 1.0);
 }
 
+TEST(Step, ProductIsRoundedBeforeTheAdditionAtTheCornerTolerance) {
+    // Guards -ffp-contract=off: a fused multiply-add in `p.y += d.y * tx` changes
+    // the cell returned here. p = (0.25, y0) with y0 = 0x1.bffffaa19c477p-2
+    // (= 0.43749991999999998660), d = (0.8, 0.6) as doubles
+    // (0.8 = 0.80000000000000004441, 0.6 = 0.59999999999999997780).
+    //   c. bx = by = 1, gx = 0.75, gy = 1 - y0 = 0.56250008.
+    //   tx = 0.75 / 0.8 = 0.93749999999999994796... rounds to 0.9375 exactly;
+    //   ty = 0.56250008 / 0.6 = 0.9375001 > tx: e. p.x = 1, p.y = y0 + d.y * tx.
+    //   d.y * tx = 0.5999999999999999778 * 0.9375 = 0.56249999999999997918, which
+    //   rounds to 0.5625. y0 + 0.5625 = 0.99999991999999998660 exactly, halfway
+    //   between the doubles 0.99999991999999993109 and 0.99999992000000004211;
+    //   ties-to-even picks the latter. 1 - p.y = 7.99999999579e-8 < 8 EPS
+    //   (= 8.0000000000000001674e-8): a corner, return (1, 1), p = (1, 1).
+    //   Fused, the sum would be y0 + 0.56249999999999997918 = 0.99999991999999996578,
+    //   rounding down to 0.99999991999999993109; 1 - p.y = 8.0000000069e-8 is not
+    //   < 8 EPS, so it would return (1, 0) instead.
+    // (The inputs pass through volatile so the compiler cannot fold the step.)
+    volatile double y0 = 0x1.bffffaa19c477p-2;
+    volatile double dx = 0.8, dy = 0.6;
+    Vec2 p{0.25, y0};
+    EXPECT_TRUE(cell_is(step(p, {dx, dy}), 1, 1));
+    EXPECT_EQ(p, (Vec2{1.0, 1.0}));
+}
+
 TEST(Step, DiagonalsPassCornerToCorner) {
     // From (0, 0) towards +,+: ax = ay = 2e-8, bx = by = 1, equal gaps; the corner
     // tolerance snaps: (1, 1), p = (1, 1). (Whether libm's cos and sin of pi/4
