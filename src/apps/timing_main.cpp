@@ -127,6 +127,26 @@ Outcome render_once(const Measured& m, const Image& scene, const std::vector<Lig
     return o;
 }
 
+// The counters that only some versions of the library keep (the shadow map's),
+// read when RenderStats has them and left empty otherwise, so that the harness
+// builds against any version of the kernel.
+template <class Stats>
+std::string map_decided_of(const Stats& s) {
+    if constexpr (requires { s.map_decided; }) {
+        return std::to_string(s.map_decided);
+    } else {
+        return "";
+    }
+}
+template <class Stats>
+std::string map_cells_of(const Stats& s) {
+    if constexpr (requires { s.map_cells; }) {
+        return std::to_string(s.map_cells);
+    } else {
+        return "";
+    }
+}
+
 std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double fraction, const Measured& m,
                                 int rep, const Outcome& o, double differing, std::uint64_t seed) {
     const double pixels = static_cast<double>(scene.width()) * static_cast<double>(scene.height());
@@ -149,11 +169,14 @@ std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double
         csv_number(differing)};
     if (o.stats) {
         const RenderStats& s = *o.stats;
-        for (const std::uint64_t v : {static_cast<std::uint64_t>(s.threads), s.pairs_considered, s.obstacle_pixels,
-                                      s.culled_by_radius, s.saturated, s.adjacent, s.clear_boxes, s.map_decided,
-                                      s.walks, s.steps, s.shadowed, s.map_cells}) {
-            r.push_back(std::to_string(v));
-        }
+        const auto counts = [&r](std::initializer_list<std::uint64_t> values) {
+            for (const std::uint64_t v : values) r.push_back(std::to_string(v));
+        };
+        counts({static_cast<std::uint64_t>(s.threads), s.pairs_considered, s.obstacle_pixels, s.culled_by_radius,
+                s.saturated, s.adjacent, s.clear_boxes});
+        r.push_back(map_decided_of(s));
+        counts({s.walks, s.steps, s.shadowed});
+        r.push_back(map_cells_of(s));
         r.push_back(csv_number(s.prepare_seconds));
         r.push_back(csv_number(s.light_seconds));
         r.push_back(csv_number(s.shade_seconds));
