@@ -67,6 +67,9 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
         throw std::invalid_argument("scene is empty (" + std::to_string(scene.width()) + "x" +
                                     std::to_string(scene.height()) + ")");
     }
+    if (options.column_chunk < 0) {
+        throw std::invalid_argument("column_chunk must be 0 or more, got " + std::to_string(options.column_chunk));
+    }
     if (options.samples < 1) {
         throw std::invalid_argument("samples must be at least 1, got " + std::to_string(options.samples));
     }
@@ -95,7 +98,7 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     s = RenderStats{};
     s.prepare_seconds = prepare_seconds;
     const detail::CourseKernel kernel(scene, obstacles, options.prune);
-    const detail::RenderJob job{kernel, obstacles.bounds(), prepared, options.max_threads};
+    const detail::RenderJob job{kernel, obstacles.bounds(), prepared, options.max_threads, options.column_chunk};
     switch (options.engine) {
         case Engine::sequential: return detail::run_sequential(job, s);
         case Engine::lights: return detail::run_parallel_lights(job, s);

@@ -15,6 +15,7 @@ struct RenderJob {
     Box image;
     const std::vector<PreparedLight>& lights;
     int max_threads = 1;
+    int column_chunk = 0;  // see RenderOptions::column_chunk
 };
 
 // The pixels each light can reach, in the kernel's terms.

@@ -1,6 +1,7 @@
-// Column-parallel: each thread takes a contiguous block of columns, lights it
-// from every light into its own buffer and shades it. Threads write only their
-// own columns of the output image, so no lock is needed.
+// Column-parallel: each thread takes a contiguous block of columns (or, with
+// column_chunk > 0, every threads-th chunk of that many columns), lights it from
+// every light into its own buffer and shades it. Threads write only their own
+// columns of the output image, so no lock is needed.
 #include <algorithm>
 #include <chrono>
 
@@ -31,26 +32,26 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     const std::size_t count = job.lights.size();
     std::vector<Shared> setups(count);
     run_on_threads(threads, [&](std::size_t t) {
-        const Range mine = split(width, threads, t);
-        const Box columns{static_cast<int>(mine.begin), 0, static_cast<int>(mine.end), job.image.y1};
-        const auto buffer = job.kernel.make_buffer(columns);
         const std::size_t first = split(count, threads, t).begin;
-        for (std::size_t k = 0; k < count; ++k) {
-            const std::size_t i = (first + k) % count;
-            const PreparedLight& light = job.lights[i];
-            if (boxes[i].intersect(columns).empty()) continue;
-            const LightSetup* setup;
-            {
-                PthreadMutex::Lock lock(setups[i].mutex);
-                if (!setups[i].built) {
-                    setups[i].setup = job.kernel.plan(light, per_thread[t]);
-                    setups[i].built = true;
+        for (const Range mine : dealt(width, threads, t, static_cast<std::size_t>(job.column_chunk))) {
+            const Box columns{static_cast<int>(mine.begin), 0, static_cast<int>(mine.end), job.image.y1};
+            const auto buffer = job.kernel.make_buffer(columns);
+            for (std::size_t k = 0; k < count; ++k) {
+                const std::size_t i = (first + k) % count;
+                if (boxes[i].intersect(columns).empty()) continue;
+                const LightSetup* setup;
+                {
+                    PthreadMutex::Lock lock(setups[i].mutex);
+                    if (!setups[i].built) {
+                        setups[i].setup = job.kernel.plan(job.lights[i], per_thread[t]);
+                        setups[i].built = true;
+                    }
+                    setup = setups[i].setup.get();
                 }
-                setup = setups[i].setup.get();
+                job.kernel.light(job.lights[i], setup, columns, *buffer, per_thread[t]);
             }
-            job.kernel.light(light, setup, columns, *buffer, per_thread[t]);
+            shade_reached(job, *buffer, boxes, columns, out);
         }
-        shade_reached(job, *buffer, boxes, columns, out);
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);
     const auto t1 = clock::now();

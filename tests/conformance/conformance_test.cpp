@@ -50,6 +50,12 @@ void check_all_engines(const std::vector<Case>& cases, std::size_t expected_coun
                 << "lights engine, " << threads << " threads";
             EXPECT_TRUE(testing::same_image(expected, raycast_parallel_columns(scene, lights, threads)))
                 << "columns engine, " << threads << " threads";
+            for (int chunk : {1, 5}) {
+                RenderOptions dealt{Engine::columns, threads};
+                dealt.column_chunk = chunk;
+                EXPECT_TRUE(testing::same_image(expected, render(scene, lights, dealt)))
+                    << "columns engine, " << threads << " threads, chunks of " << chunk;
+            }
         }
     }
 }
