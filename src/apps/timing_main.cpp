@@ -56,6 +56,9 @@ public:
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
 
+    // Counts `n` planned steps as done without drawing (repetitions a budget cut).
+    void skip(std::size_t n) { done_ += n; }
+
     void advance(const std::string& what) {
         ++done_;
         if (!enabled_) return;
@@ -266,9 +269,12 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
                 }
                 return differing;
             };
-            for (const Measured& m : measured) {
+            std::vector<double> spent(measured.size(), 0.0);  // render seconds per item, warm-ups included
+            for (std::size_t i = 0; i < measured.size(); ++i) {
                 for (int w = 0; w < options.warmup; ++w) {
-                    check(m, render_once(m, scene, lights));
+                    const Outcome o = render_once(measured[i], scene, lights);
+                    spent[i] += o.seconds;
+                    check(measured[i], o);
                     progress.advance(describe(c));
                 }
             }
@@ -276,10 +282,23 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
                                                                                      const Measured& b) {
                                  return a.reps < b.reps;
                              })->reps;
+            std::vector<int> reps(measured.size());
+            for (std::size_t i = 0; i < measured.size(); ++i) reps[i] = measured[i].reps;
             for (int rep = 0; rep < most; ++rep) {
-                for (const Measured& m : measured) {
-                    if (rep >= m.reps) continue;
+                for (std::size_t i = 0; i < measured.size(); ++i) {
+                    const Measured& m = measured[i];
+                    if (rep >= reps[i]) continue;
+                    if (rep > 0 && options.config_budget > 0 && spent[i] > options.config_budget) {
+                        progress.skip(static_cast<std::size_t>(reps[i] - rep));
+                        reps[i] = rep;
+                        std::cerr << "timing: note: " << describe(c) << ": " << m.renderer << " "
+                                  << engine_name(m.engine) << " at " << m.threads << " threads stopped after "
+                                  << rep << (rep == 1 ? " repetition" : " repetitions") << " (--config-budget "
+                                  << options.config_budget << " s spent)\n";
+                        continue;
+                    }
                     const Outcome o = render_once(m, scene, lights);
+                    spent[i] += o.seconds;
                     csv.row(row_of(c, scene, fraction, m, rep, o, check(m, o), options.seed));
                     progress.advance(describe(c));
                 }

@@ -125,6 +125,8 @@ std::string timing_usage() {
            "  --reps N               measured runs per configuration (default 5)\n"
            "  --naive-reps N         measured runs of the naive peer, which takes seconds (default: --reps)\n"
            "  --warmup N             unmeasured runs before them (default 1)\n"
+           "  --config-budget S      a run (engine and threads, or peer) repeats no more once its renders\n"
+           "                         took S seconds (it keeps at least one); 0 = no limit (default)\n"
            "  --seed N               seed of the generated scenes (default 1)\n"
            "  --label NAME           the CSV's sweep column (default custom)\n"
            "  --csv FILE             write the CSV there (default stdout)\n"
@@ -233,6 +235,12 @@ TimingOptions parse_timing_options(const std::vector<std::string>& args) {
             o.reps = parse_int(take(), name, 1);
         } else if (name == "--naive-reps") {
             o.naive_reps = parse_int(take(), name, 1);
+        } else if (name == "--config-budget") {
+            const std::string text = take();
+            o.config_budget = parse_double(text, name);
+            if (o.config_budget < 0) {
+                throw std::invalid_argument(name + ": " + quoted(text) + " must be >= 0 seconds");
+            }
         } else if (name == "--warmup") {
             o.warmup = parse_int(take(), name, 0);
         } else if (name == "--seed") {

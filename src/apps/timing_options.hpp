@@ -50,6 +50,9 @@ struct TimingOptions {
     int reps = 5;                      // --reps N (>= 1): measured runs per configuration
     int naive_reps = 0;                // --naive-reps N (>= 1): runs of the slow naive peer; 0: as --reps
     int warmup = 1;                    // --warmup N (>= 0): unmeasured runs before them
+    double config_budget = 0;          // --config-budget S: a run (engine x threads, or peer) of a
+                                       // configuration repeats no more once its renders took S seconds
+                                       // (warm-ups included; it keeps >= 1 repetition); 0: no limit
     std::uint64_t seed = 1;            // --seed N: the generated scenes' seed
     std::string csv;                   // --csv FILE; empty: stdout
     bool progress = true;              // --no-progress turns the stderr bar off

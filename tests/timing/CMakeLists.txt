@@ -7,7 +7,7 @@ target_link_libraries(timing_support_tests PRIVATE raycaster_timing_support GTes
 gtest_discover_tests(timing_support_tests PROPERTIES LABELS timing DISCOVERY_TIMEOUT 120)
 
 # Smoke runs of the real binary that check the CSV's shape (check_csv.cmake).
-foreach(mode sweep sum peers usage)
+foreach(mode sweep sum peers budget usage)
   add_test(NAME timing_smoke_${mode}
            COMMAND ${CMAKE_COMMAND} -DTIMING=$<TARGET_FILE:timing> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke
                    -DMODE=${mode} -DLIBTCOD=${RAYCASTER_TIMING_LIBTCOD}

@@ -2,7 +2,8 @@
 # Usage: cmake -DTIMING=<timing binary> -DOUT=<scratch folder> -DMODE=<mode>
 #        [-DLIBTCOD=ON|OFF] -P check_csv.cmake
 # Modes: sweep (a tiny sweep), sum (the Task 0 lab), peers (naive and libtcod),
-# usage (bad options exit 2 naming the value), accuracy_absent, plots (tiny
+# budget (--config-budget), usage (bad options exit 2 naming the value),
+# accuracy_absent, plots (tiny
 # study CSVs through tools/plot_study.py; needs -DPYTHON= and -DTOOLS=).
 # Expected values are counted by hand from the options each mode passes.
 cmake_minimum_required(VERSION 3.22)
@@ -160,6 +161,22 @@ elseif(MODE STREQUAL "peers")
   endforeach()
   if(NOT renderers STREQUAL "course;naive;libtcod;course;libtcod")
     fail("renderers ${renderers}")
+  endif()
+
+elseif(MODE STREQUAL "budget")
+  # Any render takes more than a microsecond, so after the first round of
+  # repetitions the budget is spent: one row per run (sequential, columns at 2).
+  set(csv ${OUT}/budget.csv)
+  execute_process(COMMAND ${TIMING} --sizes 32x32 --lights 2 --engines sequential,columns --threads 2 --reps 50
+                          --warmup 0 --config-budget 0.000001 --no-progress --csv ${csv}
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT err MATCHES "stopped after 1 repetition")
+    fail("exit ${rc}, stderr: ${err}")
+  endif()
+  read_csv(${csv} header rows)
+  list(LENGTH rows n)
+  if(NOT n EQUAL 2)
+    fail("${n} rows, expected 2")
   endif()
 
 elseif(MODE STREQUAL "usage")

@@ -71,6 +71,7 @@ TEST(Options, DefaultsWhenNothingIsGiven) {
     EXPECT_EQ(o.mode, TimingOptions::Mode::sweep);
     EXPECT_EQ(o.reps, 5);
     EXPECT_EQ(o.naive_reps, 0);  // as --reps
+    EXPECT_EQ(o.config_budget, 0.0);  // no limit
     EXPECT_EQ(o.warmup, 1);
     EXPECT_EQ(o.seed, 1u);
     EXPECT_TRUE(o.csv.empty());
@@ -82,7 +83,8 @@ TEST(Options, ParsesEverySweepOption) {
     const TimingOptions o = parse_timing_options(
         {"--sizes", "128x128,512x512", "--lights", "1,4,16", "--densities", "0,0.1,0.3", "--threads", "1,2,4,8",
          "--engines", "columns,sequential", "--strength", "42", "--reps", "3", "--warmup", "0", "--seed", "77",
-         "--csv=out.csv", "--label", "mine", "--peer", "naive", "--no-progress", "--naive-reps", "2"});
+         "--csv=out.csv", "--label", "mine", "--peer", "naive", "--no-progress", "--naive-reps", "2",
+         "--config-budget", "2.5"});
     EXPECT_EQ(o.sizes, (std::vector<ImageSize>{{128, 128}, {512, 512}}));
     EXPECT_EQ(o.lights, (std::vector<int>{1, 4, 16}));
     EXPECT_EQ(o.densities, (std::vector<double>{0.0, 0.1, 0.3}));
@@ -91,6 +93,7 @@ TEST(Options, ParsesEverySweepOption) {
     EXPECT_EQ(o.strengths, (std::vector<double>{42.0}));
     EXPECT_EQ(o.reps, 3);
     EXPECT_EQ(o.naive_reps, 2);
+    EXPECT_EQ(o.config_budget, 2.5);
     EXPECT_EQ(o.warmup, 0);
     EXPECT_EQ(o.seed, 77u);
     EXPECT_EQ(o.csv, "out.csv");
@@ -122,6 +125,7 @@ TEST(Options, ErrorsNameTheOptionAndTheValue) {
     EXPECT_NE(error_of({"--peer", "opencv"}).find("opencv"), std::string::npos);
     EXPECT_NE(error_of({"--strength", "-5"}).find("--strength"), std::string::npos);
     EXPECT_NE(error_of({"--seed", "-1"}).find("--seed"), std::string::npos);
+    EXPECT_NE(error_of({"--config-budget", "-1"}).find("--config-budget"), std::string::npos);
     EXPECT_NE(error_of({"--sum=yes"}).find("takes no value"), std::string::npos);
     EXPECT_NE(error_of({"--label", "a,b"}).find("--label"), std::string::npos);
     EXPECT_EQ(error_of({"--csv", "x.csv", "--reps", "2"}), "");
