@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -71,6 +72,8 @@ void add_light(FixedColor& sum, Color color, double k) {
 bool saturated(Color c) { return c == kWhite; }
 bool saturated(const FixedColor& c) { return c.saturated(); }
 
+}  // namespace
+
 // The sub-pixel points of a sampled render, in units of 1/q pixel. q = 2 N m with m
 // even: pixel samples sit at odd multiples of m inside the pixel and light samples at
 // odd coordinates, so no point ever lies on a cell boundary (boundaries are the
@@ -83,6 +86,8 @@ struct SamplePattern {
     std::size_t pairs = 0;                // pairs per (pixel, light)
     Box light_cells;                      // cells holding light samples, relative to the light's cell
 };
+
+namespace {
 
 std::int64_t make_odd(std::int64_t v) { return (v % 2 != 0) ? v : (v >= 0 ? v + 1 : v - 1); }
 
@@ -150,6 +155,13 @@ SamplePattern make_pattern(int n, double radius) {
     return s;
 }
 
+// What plan() builds once per light and every region then reads.
+struct ModesSetup final : LightSetup {
+    LightPlan plan;
+    std::optional<SamplePattern> pattern;  // sampled lights only
+    std::optional<FastVisibility> fast;    // fast visibility over the whole reach, when obstacles exist
+};
+
 std::int64_t far_d2(PixelLocation at, Box image) {
     const std::int64_t fx = std::max<std::int64_t>(at.x - image.x0, image.x1 - 1 - at.x);
     const std::int64_t fy = std::max<std::int64_t>(at.y - image.y0, image.y1 - 1 - at.y);
@@ -198,7 +210,7 @@ void validate_modes(const RenderOptions& options, const std::vector<Light>& ligh
 ModesKernel::ModesKernel(const Image& scene, const ObstacleMap& obstacles, const RenderOptions& options)
     : scene_(scene), obstacles_(obstacles), options_(options) {}
 
-LightPlan ModesKernel::plan(const PreparedLight& prepared) const {
+LightPlan ModesKernel::light_plan(const PreparedLight& prepared) const {
     const Light& light = prepared.light;
     const Box image = obstacles_.bounds();
     LightPlan p;
@@ -244,7 +256,7 @@ std::unique_ptr<LightBuffer> ModesKernel::make_buffer(Box box) const {
 }
 
 Box ModesKernel::reach(const PreparedLight& light) const {
-    const LightPlan p = plan(light);
+    const LightPlan p = light_plan(light);
     return p.max_d2 < 0 ? Box{} : p.reach;
 }
 
@@ -257,41 +269,76 @@ void ModesKernel::merge(LightBuffer& into, const LightBuffer& from) const {
 }
 
 void ModesKernel::light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const {
+    this->light(light, nullptr, region, buf, stats);
+}
+
+std::unique_ptr<const LightSetup> ModesKernel::plan(const PreparedLight& light, RenderStats& stats) const {
+    (void)stats;
+    auto setup = std::make_unique<ModesSetup>();
+    setup->plan = light_plan(light);
+    if (setup->plan.max_d2 < 0) return setup;
+    if (setup->plan.sampled) {
+        setup->pattern.emplace(make_pattern(options_.samples, light.light.radius));
+    } else if (options_.visibility == Visibility::fast && obstacles_.any()) {
+        setup->fast.emplace(obstacles_, light.light.position, setup->plan.reach, options_.prune);
+    }
+    return setup;
+}
+
+void ModesKernel::light(const PreparedLight& light, const LightSetup* setup, Box region, LightBuffer& buf,
+                        RenderStats& stats) const {
     if (options_.shading == Shading::precise) {
-        light_cell(light, region, static_cast<Buffer<FixedColor>&>(buf), stats);
+        light_cell(light, setup, region, static_cast<Buffer<FixedColor>&>(buf), stats);
     } else {
-        light_cell(light, region, static_cast<Buffer<Color>&>(buf), stats);
+        light_cell(light, setup, region, static_cast<Buffer<Color>&>(buf), stats);
     }
 }
 
 template <class Cell>
-void ModesKernel::light_cell(const PreparedLight& light, Box region, Buffer<Cell>& acc, RenderStats& stats) const {
-    const LightPlan p = plan(light);
+void ModesKernel::light_cell(const PreparedLight& light, const LightSetup* setup, Box region, Buffer<Cell>& acc,
+                             RenderStats& stats) const {
+    // Engines pass back only setups that plan() made, so the cast is safe.
+    const auto* shared = static_cast<const ModesSetup*>(setup);
+    const LightPlan p = shared ? shared->plan : light_plan(light);
     if (p.max_d2 < 0) return;
     const Box box = region.intersect(p.reach);
     if (box.empty()) return;
+    const PixelLocation from = light.light.position;
     if (p.sampled) {
-        light_sampled(light, p, box, acc, stats);
+        if (shared && shared->pattern) {
+            light_sampled(light, p, *shared->pattern, box, acc, stats);
+        } else {
+            light_sampled(light, p, make_pattern(options_.samples, light.light.radius), box, acc, stats);
+        }
         return;
     }
     // One centre-to-centre pair per pixel; a scene without obstacles runs no visibility code.
     if (!obstacles_.any()) {
-        light_point<Cell, Unblocked>(light, p, box, acc, stats);
+        light_point(light, p, Unblocked(obstacles_, from, box, options_.prune), box, acc, stats);
         return;
     }
     switch (options_.visibility) {
-        case Visibility::course: light_point<Cell, CourseVisibility>(light, p, box, acc, stats); return;
-        case Visibility::exact: light_point<Cell, ExactVisibility>(light, p, box, acc, stats); return;
-        case Visibility::fast: light_point<Cell, FastVisibility>(light, p, box, acc, stats); return;
+        case Visibility::course:
+            light_point(light, p, CourseVisibility(obstacles_, from, box, options_.prune), box, acc, stats);
+            return;
+        case Visibility::exact:
+            light_point(light, p, ExactVisibility(obstacles_, from, box, options_.prune), box, acc, stats);
+            return;
+        case Visibility::fast:
+            if (shared && shared->fast) {
+                light_point(light, p, *shared->fast, box, acc, stats);
+            } else {  // only this region's share of the field (plus the way to the light)
+                light_point(light, p, FastVisibility(obstacles_, from, box, options_.prune), box, acc, stats);
+            }
+            return;
     }
 }
 
 template <class Cell, class Strategy>
-void ModesKernel::light_point(const PreparedLight& prepared, const LightPlan& p, Box box, Buffer<Cell>& acc,
-                              RenderStats& stats) const {
+void ModesKernel::light_point(const PreparedLight& prepared, const LightPlan& p, const Strategy& visibility, Box box,
+                              Buffer<Cell>& acc, RenderStats& stats) const {
     const Light& light = prepared.light;
     const PixelLocation from = light.position;
-    const Strategy visibility(obstacles_, from, box, options_.prune);
     VisibilityCounts counts;
     for (int y = box.y0; y < box.y1; ++y) {
         const std::int64_t dy = y - from.y;
@@ -325,11 +372,10 @@ void ModesKernel::light_point(const PreparedLight& prepared, const LightPlan& p,
 }
 
 template <class Cell>
-void ModesKernel::light_sampled(const PreparedLight& prepared, const LightPlan& p, Box box, Buffer<Cell>& acc,
-                                RenderStats& stats) const {
+void ModesKernel::light_sampled(const PreparedLight& prepared, const LightPlan& p, const SamplePattern& pattern,
+                                Box box, Buffer<Cell>& acc, RenderStats& stats) const {
     const Light& light = prepared.light;
     const PixelLocation from = light.position;
-    const SamplePattern pattern = make_pattern(options_.samples, light.radius);
     const std::int64_t q = pattern.q;
     const double q2 = static_cast<double>(q) * static_cast<double>(q);
     const std::size_t pixel_count = pattern.pixel_offsets.size();
@@ -426,7 +472,7 @@ Image render_modes(const Image& scene, const std::vector<Light>& lights, const R
     s = RenderStats{};
     s.prepare_seconds = prepare_seconds;
     const ModesKernel kernel(scene, obstacles, options);
-    const RenderJob job{kernel, obstacles.bounds(), prepared, options.max_threads};
+    const RenderJob job{kernel, obstacles.bounds(), prepared, options.max_threads, options.column_chunk};
     switch (options.engine) {
         case Engine::sequential: return run_sequential(job, s);
         case Engine::lights: return run_parallel_lights(job, s);

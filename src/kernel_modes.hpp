@@ -10,6 +10,19 @@
 //     the chosen strategy (src/visibility/), no sampling code runs;
 //   - otherwise: sampled pairs, each decided by the exact rule on sub-pixel points.
 //
+// Sampling. A pixel's N x N samples sit at the centres of an N x N grid over the
+// pixel. A point light is one sample at its pixel's centre; an area light of radius
+// r is M x M points (M = 2N, or 4 when N = 1) of a stratified grid mapped onto the
+// disk of radius r by the concentric equal-area map. A (pixel, light) pair averages
+// max(N^2, M^2) sample pairs: pair p joins pixel sample p mod N^2 with light sample p
+// of a fixed shuffle, so every sample carries the same weight and pixel and disk
+// positions are not correlated. Points are snapped to 1/(2 N 64) pixel at odd
+// coordinates, so no sample ever lies on a cell boundary; each segment is then
+// decided by exact_segment_clear (integers only). The falloff is averaged over the
+// visible pairs, exp(-d^2 / strength) with d between the two sample points.
+// Course and fast visibility treat every light as a point (radius ignored) and need
+// samples == 1.
+//
 // Determinism: every (pixel, light) contribution is computed from start to end by
 // one call, in a fixed order, and buffers add integers with a saturating add that
 // is commutative and associative. So the result never depends on the engine, the
@@ -72,6 +85,8 @@ struct LightPlan {
     Box reach;                   // the pixels within max_d2, clipped to the image
 };
 
+struct SamplePattern;  // the sub-pixel points of a sampled render (kernel_modes.cpp)
+
 class ModesKernel final : public Kernel {
 public:
     // Precondition: validate_modes(options, lights) passed for every light rendered;
@@ -81,20 +96,26 @@ public:
     std::unique_ptr<LightBuffer> make_buffer(Box box) const override;
     Box reach(const PreparedLight& light) const override;
     void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
+    // The per-light work shared by every region: the plan, the sample pattern, and
+    // for fast visibility the field over the light's whole reach.
+    std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;
+    void light(const PreparedLight& light, const LightSetup* setup, Box region, LightBuffer& buf,
+               RenderStats& stats) const override;
     void merge(LightBuffer& into, const LightBuffer& from) const override;
     void shade(const LightBuffer& buf, Box region, Image& out) const override;
 
-    LightPlan plan(const PreparedLight& light) const;
+    LightPlan light_plan(const PreparedLight& light) const;
 
 private:
+    template <class Cell>
+    void light_cell(const PreparedLight& light, const LightSetup* setup, Box region, Buffer<Cell>& acc,
+                    RenderStats& stats) const;
     template <class Cell, class Strategy>
-    void light_point(const PreparedLight& light, const LightPlan& plan, Box box, Buffer<Cell>& acc,
-                     RenderStats& stats) const;
+    void light_point(const PreparedLight& light, const LightPlan& plan, const Strategy& visibility, Box box,
+                     Buffer<Cell>& acc, RenderStats& stats) const;
     template <class Cell>
-    void light_sampled(const PreparedLight& light, const LightPlan& plan, Box box, Buffer<Cell>& acc,
-                       RenderStats& stats) const;
-    template <class Cell>
-    void light_cell(const PreparedLight& light, Box region, Buffer<Cell>& acc, RenderStats& stats) const;
+    void light_sampled(const PreparedLight& light, const LightPlan& plan, const SamplePattern& pattern, Box box,
+                       Buffer<Cell>& acc, RenderStats& stats) const;
 
     const Image& scene_;
     const ObstacleMap& obstacles_;

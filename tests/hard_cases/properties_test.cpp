@@ -125,6 +125,11 @@ TEST(Engines, AllAgreeInEveryMode) {
                             << shading_name(o.shading) << "/" << o.samples << ", " << engine_name(e) << " x"
                             << threads << ", prune " << prune;
                     }
+                    if (e == Engine::columns) {  // round-robin chunks of 2 columns
+                        o.column_chunk = 2;
+                        ASSERT_TRUE(testing::same_image(want, render(scene, lights, o))) << "column chunks, scene " << s;
+                        o.column_chunk = 0;
+                    }
                 }
             }
         }
