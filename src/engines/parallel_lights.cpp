@@ -1,5 +1,5 @@
 // Light-parallel: each thread takes a contiguous share of the lights, lights them
-// into a private buffer covering only its lights' reach, then adds that into the
+// into private buffers covering only its lights' reach, then adds those into the
 // shared buffer under a pthread mutex. The kernel's merge is a saturating
 // addition of non-negative values, which is order-free, so the order in which
 // threads arrive does not change a bit. Shading runs after every thread is joined.
@@ -23,14 +23,26 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     std::vector<RenderStats> per_thread(threads);
     run_on_threads(threads, [&](std::size_t t) {
         const Range mine = split(count, threads, t);
-        Box box;  // only the pixels these lights can reach
-        for (std::size_t i = mine.begin; i < mine.end; ++i) box = box.unite(job.kernel.reach(job.lights[i]));
-        const auto local = job.kernel.make_buffer(box);
-        for (std::size_t i = mine.begin; i < mine.end; ++i) {
-            job.kernel.light(job.lights[i], box, *local, per_thread[t]);
+        // The thread's lights go into private buffers covering only what they
+        // reach. Consecutive lights share a buffer while their bounding box is no
+        // larger than their boxes together; otherwise the buffer is merged first,
+        // so private memory never exceeds the sum of the thread's light boxes.
+        std::size_t i = mine.begin;
+        while (i < mine.end) {
+            Box box = job.kernel.reach(job.lights[i]);
+            std::int64_t separate = box.area();
+            std::size_t end = i + 1;
+            for (; end < mine.end; ++end) {
+                const Box next = job.kernel.reach(job.lights[end]);
+                if (box.unite(next).area() > separate + next.area()) break;
+                box = box.unite(next);
+                separate += next.area();
+            }
+            const auto local = job.kernel.make_buffer(box);
+            for (; i < end; ++i) job.kernel.light(job.lights[i], box, *local, per_thread[t]);
+            PthreadMutex::Lock lock(mutex);
+            job.kernel.merge(*shared, *local);
         }
-        PthreadMutex::Lock lock(mutex);
-        job.kernel.merge(*shared, *local);
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);
     const auto t1 = clock::now();
