@@ -1,15 +1,42 @@
 // raycaster: the command-line face of the library.
 //
-// Exit codes: 0 success; 1 runtime or I/O failure (e.g. the output cannot be
-// written); 2 bad usage or bad input (options, scene, lights).
+// Exit codes:
+//   0  success: the render was written to the output file.
+//   1  runtime or I/O failure: the output cannot be written (missing or
+//      unwritable directory, a directory in the way, a full disk), memory ran out,
+//      a thread could not be started.
+//   2  bad usage or bad input: unknown option, misspelled engine, --threads or
+//      --max-pixels not a positive integer, a scene or lights file that is missing,
+//      unreadable, a directory, corrupt, too large or out of range.
+// On any failure the output file is left as it was (new output goes to a
+// temporary file beside it and is renamed into place only once complete), and
+// nothing else is left behind; SIGINT, SIGTERM, SIGHUP and SIGQUIT are held
+// back during the write, so an interrupted run leaves no temporary file either.
+// A run killed with SIGKILL leaves the earlier output intact.
+//
+// Limits: a scene may have at most --max-pixels pixels (default 64 Mi = 8192 x
+// 8192), checked from the PNG header before decoding. --threads is a maximum:
+// the engines use at most one thread per light (lights) or per column (columns),
+// and the CLI never asks for more than kMaxThreads (1024), whatever the number
+// given, so a huge value is capped rather than refused.
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <limits>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -25,8 +52,35 @@ using namespace raycaster;
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 
-// "X,Y,STRENGTH[,#RRGGBB]"
-Light parse_light_option(const std::string& text) {
+// The most threads the CLI lets an engine start. Far above any useful count on
+// today's machines (the engines gain nothing beyond the core count), and low
+// enough that the thread stacks (8 MiB of address space each by default) fit.
+constexpr long kMaxThreads = 1024;
+
+// A usage error found after CLI11 has parsed the options (exit 2).
+struct UsageError : std::invalid_argument {
+    using std::invalid_argument::invalid_argument;
+};
+
+// A positive decimal integer; values above `cap` become `cap` (digits beyond
+// what a long holds included), so "a maximum of 10^30 threads" means "as many
+// as can be used". Throws UsageError naming the option and the text otherwise.
+long parse_positive(const std::string& text, const char* option, long cap) {
+    std::size_t first = 0;
+    if (!text.empty() && text[0] == '+') first = 1;
+    bool digits = text.size() > first;
+    for (std::size_t i = first; i < text.size(); ++i) digits = digits && text[i] >= '0' && text[i] <= '9';
+    if (!digits) throw UsageError(std::string(option) + " must be a positive integer, got '" + text + "'");
+    const std::size_t start = text.find_first_not_of('0', first);
+    if (start == std::string::npos) throw UsageError(std::string(option) + " must be at least 1, got '" + text + "'");
+    const std::string significant = text.substr(start);
+    if (significant.size() > 18) return cap;  // more than any long below 10^18 holds
+    const long v = std::stol(significant);
+    return v > cap ? cap : v;
+}
+
+// "X,Y,STRENGTH[,#RRGGBB]", checked against the scene it lights.
+Light parse_light_option(const std::string& text, const Image& scene) {
     std::vector<std::string> parts;
     std::stringstream in(text);
     for (std::string part; std::getline(in, part, ',');) parts.push_back(part);
@@ -34,22 +88,26 @@ Light parse_light_option(const std::string& text) {
     if (parts.size() != 3 && parts.size() != 4) {
         throw std::invalid_argument(prefix + "expected X,Y,STRENGTH[,#RRGGBB]");
     }
-    auto integer = [&](const std::string& s, const char* field) {
+    auto coordinate = [&](const std::string& s, const char* field, int size) {
         std::size_t used = 0;
-        long v = 0;
+        long v = -1;
         try {
             v = std::stol(s, &used);
         } catch (const std::exception&) {
             used = 0;
         }
-        if (used != s.size() || s.empty() || v < 0 || v > (1L << 30)) {
-            throw std::invalid_argument(prefix + field + " must be a non-negative integer, got '" + s + "'");
+        if (used != s.size() || s.empty()) {
+            throw std::invalid_argument(prefix + field + " must be an integer, got '" + s + "'");
+        }
+        if (v < 0 || v >= size) {
+            throw std::invalid_argument(prefix + field + " = " + s + " is outside the image (0 <= " + field + " < " +
+                                        std::to_string(size) + ")");
         }
         return static_cast<int>(v);
     };
     Light light;
-    light.position.x = integer(parts[0], "X");
-    light.position.y = integer(parts[1], "Y");
+    light.position.x = coordinate(parts[0], "X", scene.width());
+    light.position.y = coordinate(parts[1], "Y", scene.height());
     std::size_t used = 0;
     try {
         light.strength = std::stod(parts[2], &used);
@@ -59,6 +117,9 @@ Light parse_light_option(const std::string& text) {
     if (used != parts[2].size() || parts[2].empty()) {
         throw std::invalid_argument(prefix + "STRENGTH must be a number, got '" + parts[2] + "'");
     }
+    if (!(std::isfinite(light.strength) && light.strength > 0)) {
+        throw std::invalid_argument(prefix + "STRENGTH must be finite and > 0, got '" + parts[2] + "'");
+    }
     if (parts.size() == 4) {
         try {
             light.color = parse_hex_color(parts[3]);
@@ -67,6 +128,47 @@ Light parse_light_option(const std::string& text) {
         }
     }
     return light;
+}
+
+// Holds back SIGINT, SIGTERM, SIGHUP and SIGQUIT while it lives. Around the
+// write: a Ctrl-C that arrives while the temporary file exists takes effect
+// once it has been renamed into place or removed, so an interrupted run never
+// leaves a temporary file behind. (SIGKILL cannot be held back; a kill -9 in
+// that window of milliseconds leaves "<output>.tmp.XXXXXX".)
+class DeferTerminationSignals {
+public:
+    DeferTerminationSignals() {
+        sigset_t set;
+        sigemptyset(&set);
+        for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&set, sig);
+        pthread_sigmask(SIG_BLOCK, &set, &old_);
+    }
+    ~DeferTerminationSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+    DeferTerminationSignals(const DeferTerminationSignals&) = delete;
+    DeferTerminationSignals& operator=(const DeferTerminationSignals&) = delete;
+
+private:
+    sigset_t old_;
+};
+
+// Checks, before a possibly long render, that the output can be created:
+// its directory exists and is writable, and no directory has its name. The
+// write itself still reports every failure; this only fails early.
+// Throws std::runtime_error naming the path (exit 1).
+void check_output_path(const std::string& output) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::is_directory(output, ec)) throw std::runtime_error(output + ": cannot write the output: it is a directory");
+    fs::path dir = fs::path(output).parent_path();
+    if (dir.empty()) dir = ".";
+    if (!fs::is_directory(dir, ec)) {
+        throw std::runtime_error(output + ": cannot write the output: directory '" + dir.string() +
+                                 "' does not exist");
+    }
+    if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+        throw std::runtime_error(output + ": cannot write the output into '" + dir.string() +
+                                 "': " + std::strerror(errno));
+    }
 }
 
 void print_stats(const RenderStats& s, std::ostream& out) {
@@ -86,13 +188,16 @@ void print_stats(const RenderStats& s, std::ostream& out) {
 
 int run(int argc, char** argv) {
     CLI::App app{"raycaster: light a 2D scene with point lights (the course model, bit for bit)"};
+    app.footer("Exit codes: 0 success, 1 runtime or I/O failure (output, memory, threads), "
+               "2 bad usage or bad input.");
     std::string scene_path;
     std::string lights_path;
     std::vector<std::string> light_texts;
     std::string output = "raycast.png";
     std::string engine_text = "sequential";
-    long threads = static_cast<long>(sysconf(_SC_NPROCESSORS_ONLN));
-    if (threads < 1) threads = 1;
+    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    std::string threads_text = std::to_string(cores < 1 ? 1 : cores > kMaxThreads ? kMaxThreads : cores);
+    std::string max_pixels_text = std::to_string(kDefaultMaxPixels);
     bool stats = false;
     bool no_prune = false;
 
@@ -101,21 +206,33 @@ int run(int argc, char** argv) {
     app.add_option("--lights", lights_path, "Lights JSON file: {\"lights\": [{\"x\":..,\"y\":..,"
                                             "\"color\":[r,g,b] or \"#rrggbb\",\"strength\":..}]}");
     app.add_option("--light", light_texts, "A light X,Y,STRENGTH[,#RRGGBB] (white by default); repeatable");
-    app.add_option("-o,--output", output, "Output PNG")->capture_default_str();
+    app.add_option("-o,--output", output, "Output PNG (written to a temporary file, then renamed)")
+        ->capture_default_str();
     app.add_option("--engine", engine_text, "sequential, lights or columns")
         ->check(CLI::IsMember({"sequential", "lights", "columns"}))
         ->capture_default_str();
-    app.add_option("--threads", threads, "Maximum threads for the parallel engines (default: the core count)")
-        ->check(CLI::PositiveNumber)
+    app.add_option("--threads", threads_text,
+                   "Maximum threads for the parallel engines (default: the core count; at most " +
+                       std::to_string(kMaxThreads) + " are used)")
+        ->capture_default_str();
+    app.add_option("--max-pixels", max_pixels_text, "Largest scene accepted, in pixels (checked before decoding)")
         ->capture_default_str();
     app.add_flag("--stats", stats, "Print what the render did and where the time went to stderr");
     app.add_flag("--no-prune", no_prune, "Walk every (pixel, light) pair: the slow reference path");
 
+    long threads = 1;
+    std::int64_t max_pixels = kDefaultMaxPixels;
     try {
         app.parse(argc, argv);
+        threads = parse_positive(threads_text, "--threads", kMaxThreads);
+        max_pixels = parse_positive(max_pixels_text, "--max-pixels", std::numeric_limits<long>::max());
+        if (output.empty()) throw UsageError("--output must not be empty");
     } catch (const CLI::ParseError& e) {
         const int code = app.exit(e);
         return code == 0 ? 0 : kExitUsage;
+    } catch (const UsageError& e) {
+        std::cerr << "raycaster: error: " << e.what() << "\n" << "Run with --help for more information.\n";
+        return kExitUsage;
     }
 
     Image scene;
@@ -125,39 +242,53 @@ int run(int argc, char** argv) {
             scene = apps::default_scene();
             if (lights_path.empty() && light_texts.empty()) lights = apps::default_lights();
         } else {
-            scene = read_png(scene_path);
+            scene = read_png(scene_path, max_pixels);
         }
-        if (!lights_path.empty()) lights = load_lights_file(lights_path);
-        for (const std::string& text : light_texts) lights.push_back(parse_light_option(text));
+        if (!lights_path.empty()) {
+            lights = load_lights_file(lights_path);
+            validate_lights(lights, scene, lights_path);
+        }
+        for (const std::string& text : light_texts) lights.push_back(parse_light_option(text, scene));
         if (!scene_path.empty() && lights_path.empty() && light_texts.empty()) {
             throw std::invalid_argument("no lights given for " + scene_path +
                                         ": use --lights FILE.json or --light X,Y,STRENGTH[,#RRGGBB]");
         }
-        try {
-            validate_lights(lights, scene);
-        } catch (const std::invalid_argument& e) {
-            const std::string source = lights_path.empty() ? "--light" : lights_path + " / --light";
-            throw std::invalid_argument(source + ": " + e.what());
-        }
+    } catch (const std::bad_alloc&) {
+        std::cerr << "raycaster: error: out of memory while reading "
+                  << (scene_path.empty() ? std::string("the input") : scene_path)
+                  << " (try a smaller scene, or lower --max-pixels to refuse such scenes up front)\n";
+        return kExitFailure;
     } catch (const std::exception& e) {
         std::cerr << "raycaster: error: " << e.what() << "\n";
         return kExitUsage;
     }
 
+    RenderOptions options;
+    options.engine = parse_engine(engine_text);
+    options.max_threads = static_cast<int>(threads);
+    options.prune = !no_prune;
+    const std::string job = std::to_string(scene.width()) + "x" + std::to_string(scene.height()) + " scene, " +
+                            std::to_string(lights.size()) + (lights.size() == 1 ? " light" : " lights");
     try {
-        RenderOptions options;
-        options.engine = parse_engine(engine_text);
-        options.max_threads = threads > (1L << 20) ? (1 << 20) : static_cast<int>(threads);
-        options.prune = !no_prune;
+        check_output_path(output);
         RenderStats render_stats;
         const auto t0 = std::chrono::steady_clock::now();
         const Image out = render(scene, lights, options, &render_stats);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        write_png(output, out);
-        std::cout << "wrote " << output << " (" << out.width() << "x" << out.height() << ", " << lights.size()
-                  << (lights.size() == 1 ? " light" : " lights") << ", " << engine_name(options.engine) << " engine, "
+        {
+            const DeferTerminationSignals defer;
+            write_png(output, out);
+        }
+        std::cout << "wrote " << output << " (" << job << ", " << engine_name(options.engine) << " engine, "
                   << seconds * 1e3 << " ms)\n";
         if (stats) print_stats(render_stats, std::cerr);
+    } catch (const std::bad_alloc&) {
+        std::cerr << "raycaster: error: out of memory rendering or writing the " << job << "; nothing was written to "
+                  << output << "\n";
+        return kExitFailure;
+    } catch (const std::system_error& e) {
+        std::cerr << "raycaster: error: " << e.what() << "; nothing was written to " << output << "\n";
+        return kExitFailure;
     } catch (const std::exception& e) {
         std::cerr << "raycaster: error: " << e.what() << "\n";
         return kExitFailure;
