@@ -489,7 +489,8 @@ SETUP_FIXED = (
     "The harness `timing` generates seeded scenes (discs of obstacles added until the density is reached, lights "
     "kept on open floor) with lights in the assignment's layout (two columns at w/4 and 3w/4, rows spread "
     "evenly, one in the middle when odd), times only the render call with a steady clock after warm-up runs, "
-    "interleaves the repetitions across engines, and writes one CSV row per run with the kernel's counters. "
+    "interleaves the repetitions across engines (a run whose renders exceed the --config-budget seconds stops "
+    "repeating early, keeping at least one), and writes one CSV row per render with the kernel's counters. "
     "Plots show the median and the min-max spread. The naive peer is the same library with pruning off; the "
     "libtcod peer computes FOV_SHADOW per light over its reach and applies the same colour arithmetic.")
 
@@ -562,7 +563,7 @@ def write_pdf(tables, path, elapsed):
             if name in tables:
                 t = tables[name]
                 reps = int(max(r["rep"] for r in t.rows)) + 1
-                p.para(f"{name}: {len(t.rows)} measured runs, {reps} per configuration; "
+                p.para(f"{name}: {len(t.rows)} measured renders, up to {reps} per run; "
                        f"{t.context.get('command', '')}", size=7.2, width=135, bullet=True)
         if "threads" in tables:
             (ax,) = p.axes(0.30)

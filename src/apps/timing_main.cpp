@@ -264,7 +264,8 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
                 if (m.library && differing != 0.0) {
                     all_exact = false;
                     std::cerr << "timing: error: " << describe(c) << ": " << m.renderer << " "
-                              << engine_name(m.engine) << " with " << m.threads << " threads differs from the "
+                              << engine_name(m.engine) << " with " << m.threads
+                              << (m.threads == 1 ? " thread" : " threads") << " differs from the "
                               << "course-exact image on " << differing * 100 << "% of pixels\n";
                 }
                 return differing;
@@ -292,7 +293,8 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
                         progress.skip(static_cast<std::size_t>(reps[i] - rep));
                         reps[i] = rep;
                         std::cerr << "timing: note: " << describe(c) << ": " << m.renderer << " "
-                                  << engine_name(m.engine) << " at " << m.threads << " threads stopped after "
+                                  << engine_name(m.engine) << " with " << m.threads
+                                  << (m.threads == 1 ? " thread" : " threads") << " stopped after "
                                   << rep << (rep == 1 ? " repetition" : " repetitions") << " (--config-budget "
                                   << options.config_budget << " s spent)\n";
                         continue;
