@@ -43,9 +43,14 @@ bool exact_segment_clear(const ObstacleMap& obstacles, SubPoint a, SubPoint b, s
     // Distance (in 1/q units, along each axis) from a to the next boundary the
     // segment crosses in that axis. The k-th crossing in x happens at parameter
     // t = (nx + (k - 1) q) / |dx|; comparing t_x with t_y by cross-multiplying keeps
-    // the decision exact.
-    Wide nx = sx > 0 ? Wide{(cx + 1) * q - a.x} : Wide{a.x - cx * q};
-    Wide ny = sy > 0 ? Wide{(cy + 1) * q - a.y} : Wide{a.y - cy * q};
+    // the decision exact: tx = t_x |dx| |dy| and ty = t_y |dx| |dy| are integers, and
+    // each step adds q |dy| (or q |dx|) to one of them.
+    const Wide nx = sx > 0 ? Wide{(cx + 1) * q - a.x} : Wide{a.x - cx * q};
+    const Wide ny = sy > 0 ? Wide{(cy + 1) * q - a.y} : Wide{a.y - cy * q};
+    Wide tx = nx * ady;
+    Wide ty = ny * adx;
+    const Wide tx_step = Wide{q} * ady;
+    const Wide ty_step = Wide{q} * adx;
 
     const std::uint64_t limit = static_cast<std::uint64_t>(std::max(ex - cx, cx - ex)) +
                                 static_cast<std::uint64_t>(std::max(ey - cy, cy - ey));
@@ -55,20 +60,11 @@ bool exact_segment_clear(const ObstacleMap& obstacles, SubPoint a, SubPoint b, s
             throw std::logic_error("exact traversal did not arrive at cell (" + std::to_string(ex) + ", " +
                                    std::to_string(ey) + ")");
         }
-        bool step_x;
-        bool step_y;
-        if (dx == 0) {
-            step_x = false, step_y = true;
-        } else if (dy == 0) {
-            step_x = true, step_y = false;
-        } else {
-            const Wide tx = nx * ady;  // t_x * |dx| * |dy|
-            const Wide ty = ny * adx;  // t_y * |dx| * |dy|
-            step_x = tx <= ty;
-            step_y = ty <= tx;  // both: the segment passes exactly through a lattice corner
-        }
-        if (step_x) cx += sx, nx += q;
-        if (step_y) cy += sy, ny += q;
+        // An axis the segment does not move along is never crossed.
+        const bool step_x = dx != 0 && (dy == 0 || tx <= ty);
+        const bool step_y = dy != 0 && (dx == 0 || ty <= tx);  // both: exactly through a lattice corner
+        if (step_x) cx += sx, tx += tx_step;
+        if (step_y) cy += sy, ty += ty_step;
         ++counts.steps;
         if (blocks(obstacles, cx, cy, own)) return false;
     }
