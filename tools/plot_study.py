@@ -175,18 +175,30 @@ def draw_speedup(ax_s, ax_e, t, cores):
     ax_e.set_title("Parallel efficiency", fontsize=9)
 
 
+def cluster_variants(t):
+    """[(label, colour, rows selector)] of the load-balance figure: the three
+    engines, then the columns engine with each chunk size measured."""
+    out = [(LABELS[e], COLOURS[e], (lambda lay, e=e: sd.engine_rows(t, e, layout=lay))) for e in ENGINES]
+    for chunk in sd.column_chunks(t):
+        out.append((f"column-parallel, chunks of {int(chunk)}", "#66a61e",
+                    (lambda lay, chunk=chunk: sd.engine_rows(t, "columns", column_chunk=chunk, layout=lay))))
+    return out
+
+
 def draw_cluster(ax, t):
     layouts = ["assignment", "cluster"]
-    width = 0.25
-    for i, e in enumerate(ENGINES):
+    variants = cluster_variants(t)
+    width = 0.8 / len(variants)
+    for i, (label, colour, rows) in enumerate(variants):
         meds, los, his = [], [], []
         for lay in layouts:
-            s = sd.stat(sd.engine_rows(t, e, layout=lay))
+            s = sd.stat(rows(lay))
             meds.append(s.median)
             los.append(s.median - s.min)
             his.append(s.max - s.median)
-        ax.bar([j + (i - 1) * width for j in range(len(layouts))], meds, width, yerr=[los, his],
-               color=COLOURS[e], label=LABELS[e], capsize=3)
+        offset = (i - (len(variants) - 1) / 2) * width
+        ax.bar([j + offset for j in range(len(layouts))], meds, width, yerr=[los, his],
+               color=colour, label=label, capsize=3)
     ax.set_xticks(range(len(layouts)))
     ax.set_xticklabels(["assignment layout (spread)", "clustered near the left edge"])
     ax.set_ylabel("render time (s)")
@@ -262,8 +274,9 @@ def finish(fig, ax, context, path, legend=True):
     if legend:
         ax.legend(fontsize=7, loc="best")
     ax.grid(True, which="major", alpha=0.3)
-    fig.text(0.01, 0.01, "Machine: " + sd.machine_line(context), fontsize=6.5, color="#555555")
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    caption = textwrap.fill("Machine: " + sd.machine_line(context), width=int(fig.get_figwidth() * 19))
+    fig.text(0.01, 0.01, caption, fontsize=6.5, color="#555555")
+    fig.tight_layout(rect=(0, 0.025 + 0.02 * caption.count("\n"), 1, 1))
     fig.savefig(path, dpi=130)
     plt.close(fig)
 
@@ -405,10 +418,10 @@ def findings(tables):
         s1 = sd.stat(sd.engine_rows(t, "sequential", lights=one)).median
         A.append(f"The light engine's granularity and merge. With {int(one)} light(s) the light engine has at most "
                  f"{int(one)} thread(s) of work: {fmt_x(s1 / l1)} speedup against {fmt_x(s1 / c1)} for the column "
-                 "engine. Each of its threads lights a private accumulator over the union of its lights' "
-                 "reach and adds it into the shared image under a pthread mutex, so its merge costs one pass "
-                 "over that union per thread, serialised by the lock; the column engine needs no merge "
-                 "because its threads own disjoint columns.")
+                 "engine. Each of its threads lights private buffers covering its lights' reach and adds them "
+                 "into the shared image under a pthread mutex, so its merge costs one pass over those buffers "
+                 "per thread, serialised by the lock; the column engine needs no merge because its threads own "
+                 "disjoint columns.")
     if "density" in tables:
         t = tables["density"]
         pts = sd.series(sd.engine_rows(t, "sequential"), "density")
@@ -427,15 +440,16 @@ def findings(tables):
         seq = {lay: sd.stat(sd.engine_rows(t, "sequential", layout=lay)).median for lay in ("assignment", "cluster")}
         threads = int(max(r["threads"] for r in t.rows))
         parts = []
-        for e in ("lights", "columns"):
-            s = {lay: seq[lay] / sd.stat(sd.engine_rows(t, e, layout=lay)).median for lay in ("assignment", "cluster")}
-            parts.append(f"{LABELS[e]} {fmt_x(s['assignment'])} spread, {fmt_x(s['cluster'])} clustered")
+        for label, _, rows in cluster_variants(t)[1:]:
+            s = {lay: seq[lay] / sd.stat(rows(lay)).median for lay in ("assignment", "cluster")}
+            parts.append(f"{label} {fmt_x(s['assignment'])} spread, {fmt_x(s['cluster'])} clustered")
         A.append(f"Balance when lights cluster. At {threads} threads the speedups over sequential are: "
-                 + "; ".join(parts) + ". The column engine shares the columns between its threads; with the "
-                 "lights in a group near the left edge the work per column is no longer even (walk lengths, "
-                 "radius culling and shortcuts depend on the distance to the lights), so a thread given a fixed "
-                 "block far from the lights finishes early and waits. The light engine splits lights, whose "
-                 "costs stay similar when they sit together.")
+                 + "; ".join(parts) + ". By default the column engine gives each thread one contiguous block "
+                 "of columns; with the lights in a group near the left edge the work per column is no longer "
+                 "even (walk lengths, radius culling and shortcuts depend on the distance to the lights), so the "
+                 "thread whose block lies far from the lights finishes early and waits. Dealing small chunks of "
+                 "columns round-robin spreads the expensive columns over every thread. The light engine splits "
+                 "lights, whose costs stay similar when they sit together.")
     summary = peer_summary(tables)
     if summary:
         for scene, strength, stats, diff in summary:
@@ -481,8 +495,9 @@ IMPLEMENTATION = (
     "pixels; it skips pairs that cannot change the result exactly (beyond the light's reach, already white, "
     "obstacle pixels, no obstacle near the segment) and walks the rest with the course's float walk. Three "
     "schedulers share it: sequential (no threading code), light-parallel (pthreads, each a contiguous share of "
-    "the lights lit into a private accumulator, merged under a pthread mutex) and column-parallel (pthreads, "
-    "each a contiguous block of columns, no merge). Every engine gives the same bits; the harness checks that "
+    "the lights lit into private buffers over their reach, merged under a pthread mutex) and column-parallel "
+    "(pthreads, each a contiguous block of columns, or chunks dealt round-robin on request; no merge). Every "
+    "engine gives the same bits; the harness checks that "
     "every measured image equals the course-exact one.")
 
 SETUP_FIXED = (

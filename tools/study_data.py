@@ -11,7 +11,8 @@ import os
 import statistics
 
 NUMERIC = {
-    "width", "height", "lights", "density", "obstacle_fraction", "strength", "threads", "rep", "seconds",
+    "width", "height", "lights", "density", "obstacle_fraction", "strength", "threads", "column_chunk", "rep",
+    "seconds",
     "pixels_per_second", "differing_fraction", "threads_started", "pairs_considered", "obstacle_pixels",
     "culled_by_radius", "saturated", "adjacent", "clear_boxes", "map_decided", "walks", "steps", "shadowed",
     "map_cells",
@@ -85,8 +86,17 @@ def stat(rows, value="seconds"):
     return Stat([r[value] for r in rows])
 
 
-def engine_rows(table, engine, **conditions):
-    return table.select(renderer="course", engine=engine, **conditions)
+def engine_rows(table, engine, column_chunk=0.0, **conditions):
+    """The library's course-exact rows of one engine; for the columns engine only
+    those with the given chunking (0: one block per thread, as before the option
+    existed, so CSVs without the column count as 0)."""
+    rows = table.select(renderer="course", engine=engine, **conditions)
+    return [r for r in rows if (r.get("column_chunk") or 0.0) == column_chunk]
+
+
+def column_chunks(table):
+    """The columns engine's chunk sizes measured in a table, > 0 only."""
+    return sorted({r.get("column_chunk") or 0.0 for r in table.rows if r["engine"] == "columns"} - {0.0})
 
 
 def loglog_slope(points):

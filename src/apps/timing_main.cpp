@@ -94,7 +94,7 @@ double seconds_of(F&& f) {
 
 const std::vector<std::string> kSweepColumns = {
     "sweep", "scene", "renderer", "engine", "width", "height", "lights", "layout", "density", "obstacle_fraction",
-    "strength", "threads", "rep", "seconds", "pixels_per_second", "differing_fraction", "threads_started",
+    "strength", "threads", "column_chunk", "rep", "seconds", "pixels_per_second", "differing_fraction", "threads_started",
     "pairs_considered", "obstacle_pixels", "culled_by_radius", "saturated", "adjacent", "clear_boxes", "map_decided",
     "walks", "steps", "shadowed", "map_cells", "prepare_seconds", "light_seconds", "shade_seconds", "seed"};
 
@@ -103,6 +103,7 @@ struct Measured {
     std::string renderer;  // "course" (the library, pruned), "naive" or "libtcod"
     Engine engine = Engine::sequential;
     int threads = 1;
+    int column_chunk = 0;
     bool library = true;  // renders through raycaster::render (so must be course-exact)
     bool prune = true;
     int reps = 1;  // measured repetitions
@@ -114,6 +115,17 @@ struct Outcome {
     std::optional<RenderStats> stats;
 };
 
+// Sets the columns engine's chunking where this library version has it; throws
+// std::invalid_argument when asked for chunks it cannot do.
+template <class Options>
+void set_column_chunk(Options& options, int chunk) {
+    if constexpr (requires { options.column_chunk; }) {
+        options.column_chunk = chunk;
+    } else if (chunk != 0) {
+        throw std::invalid_argument("--column-chunks: this library's columns engine has no chunking");
+    }
+}
+
 Outcome render_once(const Measured& m, const Image& scene, const std::vector<Light>& lights) {
     Outcome o;
     if (m.library) {
@@ -121,6 +133,7 @@ Outcome render_once(const Measured& m, const Image& scene, const std::vector<Lig
         options.engine = m.engine;
         options.max_threads = m.threads;
         options.prune = m.prune;
+        set_column_chunk(options, m.column_chunk);
         RenderStats stats;
         o.seconds = seconds_of([&] { o.image = render(scene, lights, options, &stats); });
         o.stats = stats;
@@ -166,6 +179,7 @@ std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double
         csv_number(fraction),
         csv_number(c.strength),
         std::to_string(m.threads),
+        std::to_string(m.column_chunk),
         std::to_string(rep),
         csv_number(o.seconds),
         csv_number(o.seconds > 0 ? pixels / o.seconds : 0.0),
@@ -243,11 +257,13 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
         const double fraction = obstacle_fraction(scene);
 
         std::vector<Measured> measured;
-        for (const PlannedRun& r : p.runs) measured.push_back({"course", r.engine, r.threads, true, true, options.reps});
+        for (const PlannedRun& r : p.runs) {
+            measured.push_back({"course", r.engine, r.threads, r.column_chunk, true, true, options.reps});
+        }
         for (const Peer peer : p.peers) {
-            if (peer == Peer::naive) measured.push_back({"naive", Engine::sequential, 1, true, false, naive_reps});
+            if (peer == Peer::naive) measured.push_back({"naive", Engine::sequential, 1, 0, true, false, naive_reps});
             if (peer == Peer::libtcod) {
-                measured.push_back({"libtcod", Engine::sequential, 1, false, true, options.reps});
+                measured.push_back({"libtcod", Engine::sequential, 1, 0, false, true, options.reps});
             }
         }
 

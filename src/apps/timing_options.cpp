@@ -119,6 +119,8 @@ std::string timing_usage() {
            "  --threads N,...        thread counts for the parallel engines (default: the core count)\n"
            "  --engines E,...        sequential, lights, columns (default all three)\n"
            "  --layouts L,...        assignment (default) and/or cluster (8 lights near the left edge)\n"
+           "  --column-chunks N,...  columns engine: 0 = one block per thread (default), N = chunks of N\n"
+           "                         columns dealt round-robin\n"
            "  --strength S,...       light strength, the divisor in exp(-d^2/S) (default 1e5)\n"
            "  --scene FILE.png       measure this scene instead of generated ones (repeatable)\n"
            "  --peer P,...           also measure naive (prune off) and/or libtcod (FOV_SHADOW)\n"
@@ -193,6 +195,8 @@ TimingOptions parse_timing_options(const std::vector<std::string>& args) {
                     throw std::invalid_argument(name + ": " + e.what());
                 }
             }
+        } else if (name == "--column-chunks") {
+            o.column_chunks = parse_int_list(take(), name, 0);
         } else if (name == "--strength") {
             o.strengths = parse_double_list(take(), name);
             for (const double s : o.strengths) {
@@ -285,17 +289,20 @@ TimingOptions parse_timing_options(const std::vector<std::string>& args) {
 
 namespace {
 
-std::vector<PlannedRun> runs_for(const std::vector<Engine>& engines, const std::vector<int>& threads) {
+std::vector<PlannedRun> runs_for(const std::vector<Engine>& engines, const std::vector<int>& threads,
+                                 const std::vector<int>& chunks) {
     std::vector<PlannedRun> runs;
     // Sequential first: its image is the reference the others are compared with.
     for (const Engine e : engines) {
-        if (e == Engine::sequential) runs.push_back({e, 1});
+        if (e == Engine::sequential) runs.push_back({e, 1, 0});
     }
     for (const Engine e : engines) {
         if (e == Engine::sequential) continue;
         for (const int t : threads) {
-            const PlannedRun r{e, t};
-            if (std::find(runs.begin(), runs.end(), r) == runs.end()) runs.push_back(r);
+            for (const int chunk : e == Engine::columns ? chunks : std::vector<int>{0}) {
+                const PlannedRun r{e, t, chunk};
+                if (std::find(runs.begin(), runs.end(), r) == runs.end()) runs.push_back(r);
+            }
         }
     }
     return runs;
@@ -330,7 +337,8 @@ std::vector<PlannedConfig> make_plan(const TimingOptions& o, int cores) {
     const auto add = [&](const std::string& sweep, const std::vector<ImageSize>& sizes,
                          const std::vector<int>& lights, const std::vector<double>& densities,
                          const std::vector<int>& threads) {
-        const std::vector<PlannedRun> runs = runs_for(engines, threads);
+        const std::vector<PlannedRun> runs =
+            runs_for(engines, threads, o.column_chunks.empty() ? std::vector<int>{0} : o.column_chunks);
         for (const double strength : strengths) {
             if (!o.scenes.empty()) {
                 for (const std::string& file : o.scenes) {

@@ -177,6 +177,17 @@ TEST(Plan, LayoutsMultiplyTheConfigurations) {
     EXPECT_NE(error_of({"--layouts", "ring"}).find("ring"), std::string::npos);
 }
 
+TEST(Plan, ColumnChunksMultiplyOnlyTheColumnsEngine) {
+    const std::vector<PlannedConfig> plan =
+        make_plan(parse_timing_options({"--threads", "2", "--column-chunks", "0,8"}), 2);
+    ASSERT_EQ(plan.size(), 1u);
+    // sequential; lights at 2; columns at 2 in blocks, then in chunks of 8.
+    const std::vector<PlannedRun> expected = {
+        {Engine::sequential, 1, 0}, {Engine::lights, 2, 0}, {Engine::columns, 2, 0}, {Engine::columns, 2, 8}};
+    EXPECT_EQ(plan[0].runs, expected);
+    EXPECT_THROW(parse_timing_options({"--column-chunks", "-1"}), std::invalid_argument);
+}
+
 TEST(Plan, SequentialIgnoresThreadCounts) {
     const std::vector<PlannedConfig> plan =
         make_plan(parse_timing_options({"--engines", "sequential", "--threads", "4,8"}), 2);
