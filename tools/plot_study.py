@@ -578,10 +578,13 @@ def write_pdf(tables, path, elapsed):
             if name in tables:
                 t = tables[name]
                 reps = int(max(r["rep"] for r in t.rows)) + 1
-                p.para(f"{name}: {len(t.rows)} measured renders, up to {reps} per run; "
-                       f"{t.context.get('command', '')}", size=7.2, width=135, bullet=True)
+                # Paths shortened to file names: the folders say nothing about the measurement.
+                command = " ".join(os.path.basename(w) if "/" in w else w
+                                   for w in t.context.get("command", "").split(" "))
+                p.para(f"{name}: {len(t.rows)} measured renders, up to {reps} per run; {command}",
+                       size=7.2, width=135, bullet=True)
         if "threads" in tables:
-            (ax,) = p.axes(0.30)
+            (ax,) = p.axes(min(0.30, p.y - 0.04))
             draw_threads(ax, tables["threads"])
             style(ax)
         p.close(footer)
