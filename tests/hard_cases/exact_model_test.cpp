@@ -161,7 +161,9 @@ TEST(ExactLongWalk, FifteenThousandStepsThroughCornersWithoutDrift) {
 // Thousands of random scenes the implementation has not seen: every pair (or a
 // sample of pairs in larger scenes) against the independent model.
 TEST(ExactRandom, AgreesWithIndependentModelOnRandomScenes) {
-    hard::Rng rng(20261212);
+    const std::uint64_t seed = hard::seed_or(20261212);
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    hard::Rng rng(seed);
     const int scenes = hard::scaled(3000);
     std::uint64_t pairs = 0, lit = 0;
     for (int s = 0; s < scenes; ++s) {
@@ -187,7 +189,9 @@ TEST(ExactRandom, AgreesWithIndependentModelOnRandomScenes) {
 // Sub-pixel segments (what samples and area lights use): random points at odd
 // coordinates over an even q, so never on a boundary.
 TEST(ExactRandom, SubPixelSegmentsAgreeWithIndependentModel) {
-    hard::Rng rng(77);
+    const std::uint64_t seed = hard::seed_or(77);
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    hard::Rng rng(seed);
     const int scenes = hard::scaled(1500);
     for (int s = 0; s < scenes; ++s) {
         const int w = rng.between(1, 12), h = rng.between(1, 12);
@@ -217,7 +221,9 @@ TEST(ExactRandom, SubPixelSegmentsAgreeWithIndependentModel) {
 // and the course arithmetic (color.hpp): bit for bit with course shading; with
 // precise shading within 1 of the analytic sum, rounded once.
 TEST(ExactRandom, RendersAgreeWithIndependentRenderer) {
-    hard::Rng rng(4242);
+    const std::uint64_t seed = hard::seed_or(4242);
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    hard::Rng rng(seed);
     const int scenes = hard::scaled(300);
     for (int s = 0; s < scenes; ++s) {
         const int w = rng.between(1, 16), h = rng.between(1, 16);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -29,6 +30,14 @@ inline constexpr int kDivisor = 8;
 inline constexpr int kDivisor = 1;
 #endif
 inline constexpr int scaled(int n) { return n / kDivisor > 0 ? n / kDivisor : 1; }
+
+// The seed of a randomized test: `fixed` unless $RAYCASTER_HARD_SEED is set, which
+// lets anyone run the same checks on scenes nobody has seen (the failure message
+// names the seed).
+inline std::uint64_t seed_or(std::uint64_t fixed) {
+    const char* env = std::getenv("RAYCASTER_HARD_SEED");
+    return env && *env ? std::strtoull(env, nullptr, 10) : fixed;
+}
 
 // std::mt19937_64's sequence is fixed by the standard; ranges by plain modulo so the
 // same seed gives the same scenes with any standard library.
