@@ -41,6 +41,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace raycaster::apps {
 namespace {
@@ -238,6 +239,29 @@ std::string format(double v, int precision = 6) {
     return out.str();
 }
 
+// What the timings depend on, recorded beside them: compiler, optimisation, cores,
+// and the load average when the run started (a shared machine's timings are noisy).
+std::string machine_context() {
+    std::ostringstream out;
+#if defined(__clang__)
+    out << "compiler clang " << __clang_major__ << "." << __clang_minor__;
+#elif defined(__GNUC__)
+    out << "compiler gcc " << __GNUC__ << "." << __GNUC_MINOR__;
+#else
+    out << "compiler unknown";
+#endif
+#ifdef NDEBUG
+    out << "; NDEBUG (optimised build)";
+#else
+    out << "; assertions on (debug build)";
+#endif
+    out << "; " << std::thread::hardware_concurrency() << " hardware threads";
+    std::ifstream load("/proc/loadavg");
+    std::string one, five, fifteen;
+    if (load >> one >> five >> fifteen) out << "; load average " << one << " " << five << " " << fifteen;
+    return out.str();
+}
+
 }  // namespace
 
 std::vector<StudyScene> study_scenes(std::uint64_t seed, int width, int height) {
@@ -297,14 +321,14 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
         std::cerr << "accuracy study: reps must be at least 1, got " << reps << "\n";
         return 2;
     }
-    if (csv_path.empty()) {
-        std::cerr << "accuracy study: no CSV path given (--csv FILE)\n";
-        return 2;
-    }
+    // Without a path the CSV goes to stdout and the summary to stderr.
+    const bool to_stdout = csv_path.empty() || csv_path == "-";
+    std::ostream& info = to_stdout ? std::cerr : std::cout;
     constexpr double kConvergenceLimit = 0.5;  // mean abs error of 12x12 against 16x16
     std::ostringstream csv;
     csv << "# accuracy study: seed " << seed << "; " << reps
         << " reps (median); sequential engine; ground truth exact+precise+16x16 with area lights\n";
+    csv << "# " << machine_context() << "\n";
     csv << "mode,scene,seconds,mean_abs_error,max_abs_error,pct_pixels_off_by_more_than_2,psnr\n";
     bool converged = true;
     struct Totals {
@@ -318,7 +342,7 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
         const auto [near_truth, check_seconds] = timed_render(scene.image, scene.lights, check, 1);
         const ErrorStats ce = compare_images(truth, near_truth);
         if (ce.mean_abs > kConvergenceLimit) converged = false;
-        std::cout << scene.name << ": ground truth " << format(truth_seconds, 3) << " s; 12x12 vs 16x16 mean abs "
+        info << scene.name << ": ground truth " << format(truth_seconds, 3) << " s; 12x12 vs 16x16 mean abs "
                   << format(ce.mean_abs, 4) << ", max " << ce.max_abs << (ce.mean_abs > kConvergenceLimit ? " NOT CONVERGED" : "")
                   << "\n";
         csv << "truth-check12," << scene.name << "," << format(check_seconds) << "," << format(ce.mean_abs) << ","
@@ -337,7 +361,9 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
             totals[mode.name].error += e.mean_abs;
         }
     }
-    {
+    if (to_stdout) {
+        std::cout << csv.str() << std::flush;
+    } else {
         const std::string tmp = csv_path + ".tmp";
         std::ofstream out(tmp, std::ios::binary);
         out << csv.str();
@@ -348,13 +374,16 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
             return 1;
         }
     }
-    std::cout << "mode            total seconds   mean abs error (mean over scenes)\n";
+    info << "mode            total seconds   mean abs error (mean over scenes)\n";
     const std::size_t scenes = study_scenes(seed).size();
     for (const Mode& mode : study_modes()) {
         const Totals t = totals[mode.name];
-        std::printf("%-15s %13.6f   %.4f\n", mode.name.c_str(), t.seconds, t.error / static_cast<double>(scenes));
+        char line[128];
+        std::snprintf(line, sizeof line, "%-15s %13.6f   %.4f\n", mode.name.c_str(), t.seconds,
+                      t.error / static_cast<double>(scenes));
+        info << line;
     }
-    std::cout << "wrote " << csv_path << "\n";
+    if (!to_stdout) info << "wrote " << csv_path << "\n";
     if (!converged) {
         std::cerr << "accuracy study: the ground truth has not converged (12x12 differs from 16x16 by more than "
                   << kConvergenceLimit << " mean abs error on some scene)\n";

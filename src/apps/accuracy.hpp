@@ -18,9 +18,10 @@ namespace raycaster::apps {
 
 // Runs the study and writes its CSV to `csv_path` (rows: mode, scene, seconds
 // (median of `reps` renders), mean_abs_error, max_abs_error,
-// pct_pixels_off_by_more_than_2, psnr), and a summary to stdout. Returns 0 on
-// success, 1 when the CSV cannot be written or the ground truth fails its
-// convergence check, 2 when reps < 1 or csv_path is empty (each with a message on
+// pct_pixels_off_by_more_than_2, psnr; context lines start with '#'), and a
+// summary to stdout; with an empty path (or "-") the CSV goes to stdout and the
+// summary to stderr. Returns 0 on success, 1 when the CSV cannot be written or the
+// ground truth fails its convergence check, 2 when reps < 1 (each with a message on
 // stderr).
 int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps);
 
