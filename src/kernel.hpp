@@ -63,6 +63,17 @@ public:
     bool boundary(int x, int y) const {
         return x >= 0 && y >= 0 && x < width_ && y < height_ && (flags_[index(x, y)] & kBoundary) != 0;
     }
+    // Calls fn(x, y) for every boundary cell of `box` (clipped to the image), row by row.
+    template <class Fn>
+    void for_each_boundary(Box box, Fn&& fn) const {
+        const Box b = box.intersect(bounds());
+        for (int y = b.y0; y < b.y1; ++y) {
+            const std::uint8_t* row = flags_.data() + index(0, y);
+            for (int x = b.x0; x < b.x1; ++x) {
+                if (row[x] & kBoundary) fn(x, y);
+            }
+        }
+    }
 
     // True when no obstacle lies in `box` clipped to the image: O(1) with the
     // summed-area table, O(area) without.

@@ -55,11 +55,9 @@ CourseShadowMap::CourseShadowMap(const ObstacleMap& obstacles, PixelLocation lig
         q.first_touch2.assign(static_cast<std::size_t>(bins_), kInfinity);
         q.blocked2.assign(static_cast<std::size_t>(bins_), kInfinity);
     }
-    for (int y = area.y0; y < area.y1; ++y) {
-        for (int x = area.x0; x < area.x1; ++x) {
-            if (obstacles.boundary(x, y) && !(x == light.x && y == light.y)) enter_cell(x, y);
-        }
-    }
+    obstacles.for_each_boundary(area, [&](int x, int y) {
+        if (x != light.x || y != light.y) enter_cell(x, y);
+    });
     // The light's own cell counts as open even when it is solid, so its solid
     // neighbours may be the first obstacle a ray meets.
     if (obstacles.solid(light.x, light.y)) {
