@@ -83,6 +83,14 @@ void CourseShadowMap::enter_cell(int cx, int cy) {
             const int v0 = sy > 0 ? cy - ay : ay - (cy + 1);
             const int u1 = u0 + 1, v1 = v0 + 1;
             if (u1 <= 0 || v1 <= 0) continue;  // the cell does not reach into this quadrant
+            // A ray of this quadrant reaches the cell from its back: just before
+            // its first touch it is in the cell behind on x, behind on y or behind
+            // on both. With all three solid (and none the light's own), some other
+            // obstacle was touched first, so this cell bounds nothing here.
+            const auto open = [&](int x, int y) {
+                return (x == light_.x && y == light_.y) || !obstacles_.solid(x, y);
+            };
+            if (!open(cx - sx, cy) && !open(cx, cy - sy) && !open(cx - sx, cy - sy)) continue;
             const double uc = std::max(u0, 0), vc = std::max(v0, 0);
             // The angle parameter t = v / (u + v) grows with v and falls with u, so
             // the clipped square spans [t(u1, vc), t(uc, v1)].
