@@ -38,8 +38,8 @@ struct SubPoint {
 // True when the open segment a-b crosses the interior of no solid cell other than
 // `own` (cells outside the image are open). Both points are in units of 1/q pixel.
 // Preconditions: q >= 2; no coordinate of a or b is a multiple of q (each point lies
-// inside a cell, never on a cell boundary); |coordinates| < 2^62 / q is not needed,
-// products are formed in 128 bits, but coordinates must fit in int64.
+// inside a cell, never on a cell boundary); |coordinates| < 2^62 (so differences fit
+// in 64 bits; the cross products are formed in 128 bits).
 // Throws std::logic_error only if the traversal fails to arrive (a bug, not an input).
 bool exact_segment_clear(const ObstacleMap& obstacles, SubPoint a, SubPoint b, std::int64_t q, PixelLocation own,
                          VisibilityCounts& counts);
