@@ -73,6 +73,7 @@ bool is_chunk_type(const std::uint8_t* p) {
 struct PngHeader {
     std::uint32_t width = 0;
     std::uint32_t height = 0;
+    std::vector<std::size_t> empty_idat;  // byte offsets of IDAT chunks with no data
 };
 
 // Checks the file's chunk structure before the decoder sees it: the signature,
@@ -123,7 +124,11 @@ PngHeader check_png_structure(std::span<const std::uint8_t> bytes, const std::st
         (void)crc;
         (void)stored_crc;
 #endif
-        if (first) header = {read_be32(chunk + 8), read_be32(chunk + 12)};
+        if (first) {
+            header.width = read_be32(chunk + 8);
+            header.height = read_be32(chunk + 12);
+        }
+        if (type == "IDAT" && length == 0) header.empty_idat.push_back(pos);
         if (type == "IEND") return header;
         pos += std::size_t{length} + 12;
     }
@@ -156,6 +161,24 @@ Image decode_png(std::span<const std::uint8_t> bytes, const std::string& source,
     if (pixels > max_pixels) {
         throw std::invalid_argument(source + ": image is " + size_text + " = " + std::to_string(pixels) +
                                     " pixels, above the limit of " + std::to_string(max_pixels));
+    }
+
+    // An IDAT chunk may be empty (it adds nothing to the compressed stream), but
+    // stb_image, given one before any data, copies 0 bytes to a null pointer,
+    // which is undefined behaviour (found by fuzz_png; see png_test.cpp). Such
+    // chunks are dropped from a copy of the file, which then means the same.
+    std::vector<std::uint8_t> without_empty_idat;
+    if (!header.empty_idat.empty()) {
+        without_empty_idat.reserve(bytes.size());
+        std::size_t from = 0;
+        for (const std::size_t at : header.empty_idat) {
+            without_empty_idat.insert(without_empty_idat.end(), bytes.begin() + static_cast<std::ptrdiff_t>(from),
+                                      bytes.begin() + static_cast<std::ptrdiff_t>(at));
+            from = at + 12;  // length, type and CRC: 12 bytes, no data
+        }
+        without_empty_idat.insert(without_empty_idat.end(), bytes.begin() + static_cast<std::ptrdiff_t>(from),
+                                  bytes.end());
+        bytes = without_empty_idat;
     }
 
     const int length = static_cast<int>(bytes.size());

@@ -366,6 +366,27 @@ TEST(DecodePngCorrupt, BadZlibDataAndBadHeaderFields) {
     }));
 }
 
+// Regression (found by fuzz_png, tests/fuzz/corpus_png/crash_empty_idat_null_memcpy.png):
+// an IDAT chunk of length 0 before any image data made stb_image call memcpy
+// with a null destination (its data buffer is allocated only for a non-empty
+// chunk): undefined behaviour, reported by UBSan. The PNG format allows empty
+// IDAT chunks, so decode_png drops them before decoding; the image must come out
+// exactly as without them.
+TEST(DecodePngCorrupt, EmptyIdatChunksAreHarmless) {
+    const std::string ihdr = testing::png_chunk("IHDR", testing::ihdr_data(2, 1, 8, PngColor::rgb));
+    const std::string data = testing::png_chunk("IDAT", testing::zlib_stored(std::string("\0\x01\x02\x03\x04\x05\x06", 7)));
+    const std::string empty = testing::png_chunk("IDAT", "");
+    const std::string iend = testing::png_chunk("IEND", "");
+    for (const std::string& png : {testing::kPngSignature + ihdr + empty + data + iend,
+                                   testing::kPngSignature + ihdr + empty + empty + data + empty + iend}) {
+        const Image img = decode(png);
+        EXPECT_EQ(img.at(0, 0), (Color{1, 2, 3}));
+        EXPECT_EQ(img.at(1, 0), (Color{4, 5, 6}));
+    }
+    // Only empty IDAT chunks: no image data at all, refused with the decoder's reason.
+    expect_decoder_reason(invalid_argument_message([&] { decode(testing::kPngSignature + ihdr + empty + iend); }));
+}
+
 // Every file of the fuzzers' seed corpus either decodes or is refused with
 // std::invalid_argument; the fuzzers' crash reproducers, if any were kept, are
 // there too (tests/fuzz/corpus_png/).
