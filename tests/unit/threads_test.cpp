@@ -34,6 +34,17 @@ int process_threads() {
     return -1;
 }
 
+// The process's thread count once the runtime's own helpers exist: ThreadSanitizer
+// starts a background thread at the first pthread_create, so start and join one
+// thread before taking the count a test compares against.
+int baseline_threads() {
+    pthread_t warm_up;
+    if (pthread_create(&warm_up, nullptr, [](void*) -> void* { return nullptr; }, nullptr) == 0) {
+        pthread_join(warm_up, nullptr);
+    }
+    return process_threads();
+}
+
 // A joined thread may still be counted for a moment while the kernel finishes
 // its exit after waking the joiner; wait (up to 2 s) for the count to settle.
 int process_threads_settled(int expected) {
@@ -146,7 +157,7 @@ TEST(RunOnThreads, WorkerExceptionIsRethrownAfterAllJoins) {
 }
 
 TEST(RunOnThreads, FailedStartJoinsTheStartedThreadsAndThrows) {
-    const int before = process_threads();
+    const int before = baseline_threads();
     {
         // 5 threads wanted, the 3rd start fails: threads 1 and 2 ran and were joined.
         InjectedCreate inject(3);
@@ -190,7 +201,7 @@ TEST(EngineThreadFailure, RenderThrowsSystemErrorWithEveryStartedThreadJoined) {
     // and the last start.
     const Image scene = white(10, 7);
     const std::vector<Light> lights = some_lights(6, 10, 7);
-    const int before = process_threads();
+    const int before = baseline_threads();
     const FailureCase cases[] = {{Engine::lights, 6, 1},  {Engine::lights, 6, 3},  {Engine::lights, 6, 6},
                                  {Engine::columns, 8, 1}, {Engine::columns, 8, 4}, {Engine::columns, 8, 8}};
     for (const FailureCase& c : cases) {
