@@ -44,8 +44,8 @@ struct RenderOptions {
     Engine engine = Engine::sequential;  // which scheduler runs the kernel
     int max_threads = 1;                 // upper bound on threads for the parallel engines; >= 1
     int column_chunk = 0;  // columns engine: 0 gives each thread one contiguous block (the
-                           // assignment's); N > 0 deals chunks of N columns round-robin,
-                           // which balances the load when lights cluster
+                           // assignment's); N > 0 hands out chunks of N columns to whichever
+                           // thread is free, which balances uneven work and uneven cores
     bool prune = true;  // exact shortcuts (radius cull, obstacle-free boxes, saturation);
                         // false walks every (pixel, light) pair: the reference path
     Visibility visibility = Visibility::course;  // which visibility rule decides shadows

@@ -1,8 +1,9 @@
 // Column-parallel: each thread takes a contiguous block of columns (or, with
-// column_chunk > 0, every threads-th chunk of that many columns), lights it from
-// every light into its own buffer and shades it. Threads write only their own
+// column_chunk > 0, chunks of that many columns, one at a time, as it finishes the
+// last), lights it from every light into its own buffer and shades it. Threads write only their own
 // columns of the output image, so no lock is needed.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 
 #include "engines/engines.hpp"
@@ -31,9 +32,25 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     };
     const std::size_t count = job.lights.size();
     std::vector<Shared> setups(count);
+    // Column blocks: one contiguous block per thread, or chunks of column_chunk
+    // columns handed out one at a time to whichever thread asks next, so that a
+    // slower core or a costlier region simply takes fewer chunks.
+    const std::size_t chunk = static_cast<std::size_t>(job.column_chunk);
+    std::atomic<std::size_t> next_chunk{0};
     run_on_threads(threads, [&](std::size_t t) {
         const std::size_t first = split(count, threads, t).begin;
-        for (const Range mine : dealt(width, threads, t, static_cast<std::size_t>(job.column_chunk))) {
+        bool block_done = false;
+        // The thread's next columns: its block once, or the next free chunk; empty when none is left.
+        const auto take = [&]() -> Range {
+            if (chunk == 0) {
+                if (block_done) return {};
+                block_done = true;
+                return split(width, threads, t);
+            }
+            const std::size_t begin = std::min(width, next_chunk.fetch_add(1) * chunk);
+            return {begin, std::min(width, begin + chunk)};
+        };
+        for (Range mine = take(); !mine.empty(); mine = take()) {
             const Box columns{static_cast<int>(mine.begin), 0, static_cast<int>(mine.end), job.image.y1};
             const auto buffer = job.kernel.make_buffer(columns);
             for (std::size_t k = 0; k < count; ++k) {

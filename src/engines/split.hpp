@@ -2,10 +2,8 @@
 // without threads.
 #pragma once
 
-#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
-#include <vector>
 
 namespace raycaster::detail {
 
@@ -31,19 +29,6 @@ constexpr Range split(std::size_t count, std::size_t parts, std::size_t index) {
     const std::size_t begin = index * base + (index < extra ? index : extra);
     const std::size_t size = base + (index < extra ? 1 : 0);
     return {begin, begin + size};
-}
-
-// The ranges that part `index` of `parts` takes when `count` items are dealt out
-// in chunks of `chunk` items, round-robin: chunk c goes to part c % parts. With
-// chunk == 0, the part's one contiguous range from split(). Throws like split().
-inline std::vector<Range> dealt(std::size_t count, std::size_t parts, std::size_t index, std::size_t chunk) {
-    if (chunk == 0) return {split(count, parts, index)};
-    (void)split(count, parts, index);  // validates parts and index
-    std::vector<Range> ranges;
-    for (std::size_t begin = index * chunk; begin < count; begin += parts * chunk) {
-        ranges.push_back({begin, std::min(count, begin + chunk)});
-    }
-    return ranges;
 }
 
 }  // namespace raycaster::detail

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "engines/spans.hpp"
-#include "engines/split.hpp"
 
 namespace raycaster::detail {
 namespace {
@@ -45,37 +44,6 @@ TEST(CoveredRuns, CoverExactlyTheUnionOnRandomBoxes) {
                 for (const Box& b : boxes) covered = covered || (x >= b.x0 && x < b.x1 && y >= b.y0 && y < b.y1);
                 ASSERT_EQ(hits[static_cast<std::size_t>(y * w + x)], inside && covered ? 1 : 0)
                     << "trial " << trial << " pixel (" << x << ", " << y << ")";
-            }
-        }
-    }
-}
-
-}  // namespace
-}  // namespace raycaster::detail
-
-namespace raycaster::detail {
-namespace {
-
-TEST(Dealt, EveryColumnExactlyOnceInChunksOrBlocks) {
-    for (std::size_t count = 0; count <= 70; ++count) {
-        for (std::size_t parts = 1; parts <= 9; ++parts) {
-            for (std::size_t chunk : {0u, 1u, 3u, 16u, 100u}) {
-                std::vector<int> owner(count, -1);
-                for (std::size_t t = 0; t < parts; ++t) {
-                    for (const detail::Range r : dealt(count, parts, t, chunk)) {
-                        ASSERT_LE(r.end, count);
-                        if (chunk > 0) ASSERT_LE(r.size(), chunk);
-                        for (std::size_t i = r.begin; i < r.end; ++i) {
-                            ASSERT_EQ(owner[i], -1) << "item " << i << " dealt twice";
-                            owner[i] = static_cast<int>(t);
-                        }
-                    }
-                }
-                for (std::size_t i = 0; i < count; ++i) {
-                    ASSERT_NE(owner[i], -1) << "item " << i << " of " << count << " never dealt";
-                    // Chunk c = i / chunk goes to part c % parts.
-                    if (chunk > 0) EXPECT_EQ(owner[i], static_cast<int>((i / chunk) % parts));
-                }
             }
         }
     }
