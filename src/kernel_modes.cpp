@@ -67,7 +67,8 @@ std::uint64_t fixed_channel(std::uint8_t c, double k) {
     return static_cast<std::uint64_t>(std::llround(static_cast<double>(c) * k * static_cast<double>(FixedColor::kOne)));
 }
 void add_light(FixedColor& sum, Color color, double k) {
-    sum = saturating_add(sum, FixedColor{fixed_channel(color.r, k), fixed_channel(color.g, k), fixed_channel(color.b, k)});
+    sum = saturating_add(sum,
+                         FixedColor{fixed_channel(color.r, k), fixed_channel(color.g, k), fixed_channel(color.b, k)});
 }
 bool saturated(Color c) { return c == kWhite; }
 bool saturated(const FixedColor& c) { return c.saturated(); }
@@ -404,7 +405,8 @@ void ModesKernel::light_sampled(const PreparedLight& prepared, const LightPlan& 
             }
             // Every segment lies in the box spanned by the pixel and the light samples'
             // cells; with no obstacle there (other than possibly none), none can be blocked.
-            const bool check = occluders && !(options_.prune && obstacles_.clear(light_cells.unite({x, y, x + 1, y + 1})));
+            const bool check =
+                occluders && !(options_.prune && obstacles_.clear(light_cells.unite({x, y, x + 1, y + 1})));
             if (occluders && !check) ++stats.clear_boxes;
             double k_sum = 0;  // summed in pair order: the same for every engine and thread
             for (std::size_t i = 0; i < pattern.pairs; ++i) {

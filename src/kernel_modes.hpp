@@ -80,9 +80,9 @@ void validate_modes(const RenderOptions& options, const std::vector<Light>& ligh
 
 // How one light is simulated, decided once from the options and the light.
 struct LightPlan {
-    bool sampled = false;        // false: one centre-to-centre pair per pixel
-    std::int64_t max_d2 = -1;    // pixels whose centre is farther (squared) get nothing; -1: nothing at all
-    Box reach;                   // the pixels within max_d2, clipped to the image
+    bool sampled = false;      // false: one centre-to-centre pair per pixel
+    std::int64_t max_d2 = -1;  // pixels whose centre is farther (squared) get nothing; -1: nothing at all
+    Box reach;                 // the pixels within max_d2, clipped to the image
 };
 
 struct SamplePattern;  // the sub-pixel points of a sampled render (kernel_modes.cpp)

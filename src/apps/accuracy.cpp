@@ -50,9 +50,7 @@ class Rng {
 public:
     explicit Rng(std::uint64_t seed) : engine_(seed) {}
     // Uniform-ish in [lo, hi] by modulo (bias irrelevant here, portability is not).
-    int between(int lo, int hi) {
-        return lo + static_cast<int>(engine_() % static_cast<std::uint64_t>(hi - lo + 1));
-    }
+    int between(int lo, int hi) { return lo + static_cast<int>(engine_() % static_cast<std::uint64_t>(hi - lo + 1)); }
 
 private:
     std::mt19937_64 engine_;
@@ -343,8 +341,8 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
         const ErrorStats ce = compare_images(truth, near_truth);
         if (ce.mean_abs > kConvergenceLimit) converged = false;
         info << scene.name << ": ground truth " << format(truth_seconds, 3) << " s; 12x12 vs 16x16 mean abs "
-                  << format(ce.mean_abs, 4) << ", max " << ce.max_abs << (ce.mean_abs > kConvergenceLimit ? " NOT CONVERGED" : "")
-                  << "\n";
+             << format(ce.mean_abs, 4) << ", max " << ce.max_abs
+             << (ce.mean_abs > kConvergenceLimit ? " NOT CONVERGED" : "") << "\n";
         csv << "truth-check12," << scene.name << "," << format(check_seconds) << "," << format(ce.mean_abs) << ","
             << ce.max_abs << "," << format(ce.pct_off_by_2) << "," << format(ce.psnr) << "\n";
         for (const Mode& mode : study_modes()) {

@@ -43,6 +43,7 @@
 
 #include "apps/default_scene.hpp"
 #include "raycaster/png.hpp"
+#include "raycaster/quality.hpp"
 #include "raycaster/render.hpp"
 
 namespace {
@@ -222,6 +223,17 @@ int run(int argc, char** argv) {
         ->capture_default_str();
     app.add_flag("--stats", stats, "Print what the render did and where the time went to stderr");
     app.add_flag("--no-prune", no_prune, "Walk every (pixel, light) pair: the slow reference path");
+    // Accuracy modes (issue 4): --quality sets all three, explicit flags override it.
+    std::string quality_text, visibility_text, shading_text;
+    int samples = 1;
+    app.add_option("--quality", quality_text, "Preset: draft, course, exact, fine or ultra")
+        ->check(CLI::IsMember({"draft", "course", "exact", "fine", "ultra"}));
+    app.add_option("--visibility", visibility_text, "course (default), exact or fast")
+        ->check(CLI::IsMember({"course", "exact", "fast"}));
+    app.add_option("--shading", shading_text, "course (default) or precise")
+        ->check(CLI::IsMember({"course", "precise"}));
+    app.add_option("--samples", samples, "N: N x N samples per pixel, 1-64 (needs --visibility exact)")
+        ->check(CLI::Range(1, 64));
 
     long threads = 1;
     std::int64_t max_pixels = kDefaultMaxPixels;
@@ -270,6 +282,14 @@ int run(int argc, char** argv) {
     options.engine = parse_engine(engine_text);
     options.max_threads = static_cast<int>(threads);
     options.prune = !no_prune;
+    if (!quality_text.empty()) apply_quality(parse_quality(quality_text), options);
+    if (!visibility_text.empty()) options.visibility = parse_visibility(visibility_text);
+    if (!shading_text.empty()) options.shading = parse_shading(shading_text);
+    if (app.count("--samples") > 0) options.samples = samples;
+    if (options.samples > 1 && options.visibility != Visibility::exact) {
+        std::cerr << "raycaster: error: --samples " << options.samples << " needs --visibility exact\n";
+        return kExitUsage;
+    }
     const std::string job = std::to_string(scene.width()) + "x" + std::to_string(scene.height()) + " scene, " +
                             std::to_string(lights.size()) + (lights.size() == 1 ? " light" : " lights");
     try {

@@ -52,8 +52,8 @@ bool exact_segment_clear(const ObstacleMap& obstacles, SubPoint a, SubPoint b, s
     const Wide tx_step = Wide{q} * ady;
     const Wide ty_step = Wide{q} * adx;
 
-    const std::uint64_t limit = static_cast<std::uint64_t>(std::max(ex - cx, cx - ex)) +
-                                static_cast<std::uint64_t>(std::max(ey - cy, cy - ey));
+    const std::uint64_t limit =
+        static_cast<std::uint64_t>(std::max(ex - cx, cx - ex)) + static_cast<std::uint64_t>(std::max(ey - cy, cy - ey));
     std::uint64_t n = 0;
     while (cx != ex || cy != ey) {
         if (++n > limit) {

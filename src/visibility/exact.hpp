@@ -22,7 +22,7 @@ namespace raycaster::detail {
 
 // What a visibility strategy did, for RenderStats.
 struct VisibilityCounts {
-    std::uint64_t shortcuts = 0;  // pairs decided without a traversal (no obstacle near the segment)
+    std::uint64_t shortcuts = 0;   // pairs decided without a traversal (no obstacle near the segment)
     std::uint64_t traversals = 0;  // segments traversed cell by cell
     std::uint64_t steps = 0;       // cells entered by those traversals
 };

@@ -49,9 +49,9 @@ FastVisibility::FastVisibility(const ObstacleMap& obstacles, PixelLocation light
                 return;
             }
             const FastPredecessors p = fast_predecessors(light, c);
-            const std::int64_t mixed = (passed(p.a) * (p.denominator - p.weight_b) + passed(p.b) * p.weight_b +
-                                        p.denominator / 2) /
-                                       p.denominator;
+            const std::int64_t mixed =
+                (passed(p.a) * (p.denominator - p.weight_b) + passed(p.b) * p.weight_b + p.denominator / 2) /
+                p.denominator;
             value_[index(x, y)] = static_cast<std::uint32_t>(mixed);
         };
         for (int x = light.x; x < field_.x1; ++x) decide(x);

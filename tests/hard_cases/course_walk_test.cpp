@@ -79,17 +79,17 @@ struct Walk {
 
 TEST(CourseLongWalk, StepForStepEqualToPlainReimplementation) {
     const std::vector<Walk> walks = {
-        {{0, 0}, {10005, 4669}},    // slope 7/15: corners missed by drift
-        {{0, 0}, {10002, 10002}},   // exact diagonal
-        {{0, 0}, {10002, 1}},       // near axis, about 1 : 10,000
-        {{0, 0}, {1, 10002}},       // near axis, transposed
-        {{12000, 9000}, {0, 0}},    // up and to the left
-        {{0, 11000}, {10003, 0}},   // up and to the right
-        {{5, 5}, {5, 12000}},       // straight down
+        {{0, 0}, {10005, 4669}},   // slope 7/15: corners missed by drift
+        {{0, 0}, {10002, 10002}},  // exact diagonal
+        {{0, 0}, {10002, 1}},      // near axis, about 1 : 10,000
+        {{0, 0}, {1, 10002}},      // near axis, transposed
+        {{12000, 9000}, {0, 0}},   // up and to the left
+        {{0, 11000}, {10003, 0}},  // up and to the right
+        {{5, 5}, {5, 12000}},      // straight down
     };
     for (const Walk& w : walks) {
-        SCOPED_TRACE(::testing::Message() << "walk (" << w.from.x << "," << w.from.y << ") -> (" << w.to.x << ","
-                                          << w.to.y << ")");
+        SCOPED_TRACE(::testing::Message()
+                     << "walk (" << w.from.x << "," << w.from.y << ") -> (" << w.to.x << "," << w.to.y << ")");
         const Vec2 d = direction(w.from, w.to);
         Vec2 p{static_cast<double>(w.from.x), static_cast<double>(w.from.y)};
         PlainWalker plain{static_cast<double>(w.from.x), static_cast<double>(w.from.y), d.x, d.y};
@@ -107,7 +107,8 @@ TEST(CourseLongWalk, StepForStepEqualToPlainReimplementation) {
         EXPECT_GE(n, 10000) << "a long walk";
         // course_visible on an empty map agrees that the walk arrives.
         std::uint64_t steps = 0;
-        EXPECT_TRUE(course_visible(w.from, w.to, [](int, int) { return false; }, &steps));
+        EXPECT_TRUE(course_visible(
+            w.from, w.to, [](int, int) { return false; }, &steps));
         EXPECT_EQ(steps, static_cast<std::uint64_t>(n));
     }
 }

@@ -77,7 +77,8 @@ TEST(ExactHand, DiagonalThroughCornersTouchesOnlyDiagonalCells) {
         scene.at(wall.x, wall.y) = kBlack;
         const ObstacleMap map(scene);
         VisibilityCounts c;
-        EXPECT_TRUE(detail::exact_visible(map, {0, 0}, {3, 3}, c)) << "corner-touching cell " << wall.x << "," << wall.y;
+        EXPECT_TRUE(detail::exact_visible(map, {0, 0}, {3, 3}, c))
+            << "corner-touching cell " << wall.x << "," << wall.y;
         EXPECT_EQ(c.steps, 3u) << "three diagonal steps, no side steps";
     }
     for (PixelLocation wall : {PixelLocation{1, 1}, PixelLocation{2, 2}}) {
@@ -108,7 +109,7 @@ TEST(ExactHand, ShallowSegmentCrossesTheCellsItEnters) {
 // 1 cells 5000..10000. Checked in both orientations (transposed scenes).
 TEST(ExactHand, NearAxisSlopeOneInTenThousand) {
     const std::vector<std::pair<PixelLocation, bool>> cases = {
-        {{5000, 0}, false}, {{5001, 0}, true}, {{4999, 1}, true}, {{5000, 1}, false},
+        {{5000, 0}, false}, {{5001, 0}, true},  {{4999, 1}, true}, {{5000, 1}, false},
         {{1, 0}, false},    {{9999, 1}, false}, {{9999, 0}, true}, {{1, 1}, true}};
     for (const auto& [wall, lit] : cases) {
         Image scene(10001, 2, kWhite);
@@ -206,9 +207,7 @@ TEST(ExactRandom, SubPixelSegmentsAgreeWithIndependentModel) {
         for (int i = 0; i < 20; ++i) {
             const SubPoint a{odd_coordinate(w), odd_coordinate(h)};
             const SubPoint b{odd_coordinate(w), odd_coordinate(h)};
-            const auto cell = [&](std::int64_t v) {
-                return static_cast<int>(v >= 0 ? v / q : -((-v + q - 1) / q));
-            };
+            const auto cell = [&](std::int64_t v) { return static_cast<int>(v >= 0 ? v / q : -((-v + q - 1) / q)); };
             const PixelLocation own{cell(a.x), cell(a.y)};
             VisibilityCounts c;
             ASSERT_EQ(detail::exact_segment_clear(map, a, b, q, own, c), independent_clear(scene, a, b, q, own))
@@ -263,7 +262,6 @@ TEST(ExactRandom, RendersAgreeWithIndependentRenderer) {
         }
     }
 }
-
 
 // Lights at every corner and on every edge pixel of asymmetric scenes (a light may
 // stand on an obstacle: its own cell never blocks it). Each is rendered alone in

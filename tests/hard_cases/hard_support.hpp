@@ -57,10 +57,9 @@ inline Image random_scene(Rng& rng, int w, int h, int solid_percent) {
     Image img(w, h);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            img.at(x, y) = rng.chance(solid_percent)
-                               ? kBlack
-                               : Color{static_cast<std::uint8_t>(120 + (x * 37) % 136),
-                                       static_cast<std::uint8_t>(120 + (y * 53) % 136), 200};
+            img.at(x, y) = rng.chance(solid_percent) ? kBlack
+                                                     : Color{static_cast<std::uint8_t>(120 + (x * 37) % 136),
+                                                             static_cast<std::uint8_t>(120 + (y * 53) % 136), 200};
         }
     }
     return img;

@@ -93,7 +93,8 @@ TEST(Strength, MidRangeStrengthsStayFiniteAndOrdered) {
             const Image out = render(scene, {hard::light_at(2, 2, kWhite, s)}, mode.options);
             for (std::size_t i = 0; i < out.pixels().size(); ++i) {
                 const Color a = previous.pixels()[i], b = out.pixels()[i];
-                ASSERT_TRUE(a.r <= b.r && a.g <= b.g && a.b <= b.b) << mode.name << ", strength " << s << ", pixel " << i;
+                ASSERT_TRUE(a.r <= b.r && a.g <= b.g && a.b <= b.b)
+                    << mode.name << ", strength " << s << ", pixel " << i;
             }
             previous = out;
         }
@@ -110,8 +111,8 @@ TEST(Refusals, LibraryRefusesBadLights) {
         const char* field;
     };
     const std::vector<Bad> bad = {
-        {hard::light_at(1, 1, kWhite, 0), "strength"},   {hard::light_at(1, 1, kWhite, -2), "strength"},
-        {hard::light_at(1, 1, kWhite, nan), "strength"}, {hard::light_at(1, 1, kWhite, inf), "strength"},
+        {hard::light_at(1, 1, kWhite, 0), "strength"},    {hard::light_at(1, 1, kWhite, -2), "strength"},
+        {hard::light_at(1, 1, kWhite, nan), "strength"},  {hard::light_at(1, 1, kWhite, inf), "strength"},
         {hard::light_at(1, 1, kWhite, -inf), "strength"}, {hard::light_at(-1, 1, kWhite, 5), "x"},
         {hard::light_at(5, 1, kWhite, 5), "x"},           {hard::light_at(1, 4, kWhite, 5), "y"},
         {hard::light_at(1, -3, kWhite, 5), "y"},
@@ -154,12 +155,13 @@ TEST(Refusals, LightsJsonRefusesBadValues) {
         R"({"lights": [{"x": 1, "y": 1, "color": [0, 0, 0], "strength": 5, "radius": "big"}]})",
     };
     for (const char* text : bad) EXPECT_THROW(parse_lights_json(text, "t.json"), std::invalid_argument) << text;
-    const auto ok = parse_lights_json(R"({"lights": [{"x": 1, "y": 2, "color": [1, 2, 3], "strength": 5, "radius": 2.5}]})",
-                                      "t.json");
+    const auto ok = parse_lights_json(
+        R"({"lights": [{"x": 1, "y": 2, "color": [1, 2, 3], "strength": 5, "radius": 2.5}]})", "t.json");
     ASSERT_EQ(ok.size(), 1u);
     EXPECT_EQ(ok[0].radius, 2.5);
-    EXPECT_EQ(parse_lights_json(R"({"lights": [{"x": 1, "y": 2, "color": [1, 2, 3], "strength": 5}]})", "t.json")[0].radius,
-              0.0);
+    EXPECT_EQ(
+        parse_lights_json(R"({"lights": [{"x": 1, "y": 2, "color": [1, 2, 3], "strength": 5}]})", "t.json")[0].radius,
+        0.0);
 }
 
 // The CLI exits 2 and writes no output file.
@@ -230,7 +232,8 @@ TEST(FaintLights, PreciseKeepsWhatCourseLoses) {
                 const std::uint8_t ch[3] = {got.r, got.g, got.b};
                 for (int c = 0; c < 3; ++c) {
                     ASSERT_LE(std::fabs(static_cast<double>(std::min<long double>(sum[c], 255) - ch[c])), 1.0)
-                        << "pixel (" << x << "," << y << ") channel " << c << ": analytic " << static_cast<double>(sum[c]);
+                        << "pixel (" << x << "," << y << ") channel " << c << ": analytic "
+                        << static_cast<double>(sum[c]);
                 }
             }
         }

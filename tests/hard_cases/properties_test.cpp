@@ -38,8 +38,8 @@ TEST(Symmetry, MirrorAndTransposeCommuteWithRendering) {
         for (const RenderOptions& o : symmetric_modes()) {
             if (o.samples > 1 && s % 10 != 0) continue;  // samples: every tenth scene
             const Image out = render(scene, lights, o);
-            ASSERT_TRUE(testing::same_image(hard::mirrored(out),
-                                            render(hard::mirrored(scene), hard::mirrored(lights, w), o)))
+            ASSERT_TRUE(
+                testing::same_image(hard::mirrored(out), render(hard::mirrored(scene), hard::mirrored(lights, w), o)))
                 << "mirror, scene " << s << ", " << visibility_name(o.visibility) << "/" << shading_name(o.shading)
                 << "/" << o.samples;
             ASSERT_TRUE(testing::same_image(hard::transposed(out),
@@ -121,13 +121,13 @@ TEST(Engines, AllAgreeInEveryMode) {
                     for (bool prune : {true, false}) {
                         o.engine = e, o.max_threads = threads, o.prune = prune;
                         ASSERT_TRUE(testing::same_image(want, render(scene, lights, o)))
-                            << "scene " << s << ", " << visibility_name(o.visibility) << "/"
-                            << shading_name(o.shading) << "/" << o.samples << ", " << engine_name(e) << " x"
-                            << threads << ", prune " << prune;
+                            << "scene " << s << ", " << visibility_name(o.visibility) << "/" << shading_name(o.shading)
+                            << "/" << o.samples << ", " << engine_name(e) << " x" << threads << ", prune " << prune;
                     }
                     if (e == Engine::columns) {  // round-robin chunks of 2 columns
                         o.column_chunk = 2;
-                        ASSERT_TRUE(testing::same_image(want, render(scene, lights, o))) << "column chunks, scene " << s;
+                        ASSERT_TRUE(testing::same_image(want, render(scene, lights, o)))
+                            << "column chunks, scene " << s;
                         o.column_chunk = 0;
                     }
                 }
@@ -143,8 +143,9 @@ TEST(Engines, AllAgreeInEveryMode) {
 TEST(Structure, NoVisibilityWorkWithoutObstaclesNoSamplingWithoutSamples) {
     const Image open(20, 15, kWhite);
     const std::vector<Light> lights = {hard::light_at(3, 4, kWhite, 80), hard::light_at(15, 9, {10, 200, 30}, 40, 2.0)};
-    for (const RenderOptions& o : {mode(Visibility::exact, Shading::precise), mode(Visibility::fast, Shading::course),
-                                   mode(Visibility::course, Shading::precise), mode(Visibility::exact, Shading::precise, 4)}) {
+    for (const RenderOptions& o :
+         {mode(Visibility::exact, Shading::precise), mode(Visibility::fast, Shading::course),
+          mode(Visibility::course, Shading::precise), mode(Visibility::exact, Shading::precise, 4)}) {
         RenderStats st;
         render(open, lights, o, &st);
         EXPECT_EQ(st.walks, 0u) << visibility_name(o.visibility) << " " << o.samples;
