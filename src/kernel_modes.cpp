@@ -449,38 +449,4 @@ void ModesKernel::shade(const LightBuffer& buf, Box region, Image& out) const {
     }
 }
 
-Image render_modes(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options,
-                   RenderStats* stats) {
-    if (options.max_threads < 1) {
-        throw std::invalid_argument("max_threads must be at least 1, got " + std::to_string(options.max_threads));
-    }
-    if (scene.empty()) {
-        throw std::invalid_argument("scene is empty (" + std::to_string(scene.width()) + "x" +
-                                    std::to_string(scene.height()) + ")");
-    }
-    validate_lights(lights, scene);
-    validate_modes(options, lights);
-
-    using clock = std::chrono::steady_clock;
-    const auto t0 = clock::now();
-    const ObstacleMap obstacles(scene);
-    std::vector<PreparedLight> prepared;
-    prepared.reserve(lights.size());
-    for (const Light& light : lights) prepared.push_back(prepare_light(light, obstacles.bounds()));
-    const double prepare_seconds = std::chrono::duration<double>(clock::now() - t0).count();
-
-    RenderStats local;
-    RenderStats& s = stats ? *stats : local;
-    s = RenderStats{};
-    s.prepare_seconds = prepare_seconds;
-    const ModesKernel kernel(scene, obstacles, options);
-    const RenderJob job{kernel, obstacles.bounds(), prepared, options.max_threads, options.column_chunk};
-    switch (options.engine) {
-        case Engine::sequential: return run_sequential(job, s);
-        case Engine::lights: return run_parallel_lights(job, s);
-        case Engine::columns: return run_parallel_columns(job, s);
-    }
-    throw std::invalid_argument("unknown engine value " + std::to_string(static_cast<int>(options.engine)));
-}
-
 }  // namespace raycaster::detail

@@ -122,11 +122,4 @@ private:
     RenderOptions options_;
 };
 
-// Renders with ModesKernel through the engine chosen in `options`: what render()
-// does for any options other than the course model. Validates like render() and
-// validate_modes(); throws what they throw, and std::system_error when a thread
-// cannot be started.
-Image render_modes(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options,
-                   RenderStats* stats);
-
 }  // namespace raycaster::detail

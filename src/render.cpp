@@ -3,6 +3,7 @@
 #include "raycaster/render.hpp"
 
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -74,10 +75,8 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
         throw std::invalid_argument("samples must be at least 1, got " + std::to_string(options.samples));
     }
     validate_lights(lights, scene);
-    if (!options.course_model()) {
-        // The accuracy modes (issue 4): another Kernel over the same engines.
-        return detail::render_modes(scene, lights, options, stats);
-    }
+    const bool course = options.course_model();
+    if (!course) detail::validate_modes(options, lights);
 
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
@@ -86,19 +85,25 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     const detail::Box image{0, 0, scene.width(), scene.height()};
     for (const Light& light : lights) prepared.push_back(detail::prepare_light(light, image));
     // The course kernel reads obstacles only within the lights' reach (all of the
-    // image without pruning), and needs no summed-area table: its shadow maps
-    // answer the light's row and column from their own scans.
+    // image without pruning) and needs no summed-area table: its shadow maps answer
+    // the light's row and column from their own scans. The accuracy modes (sampled
+    // segments, area lights) test boxes anywhere, through the table.
     std::vector<detail::Box> active;
     for (const detail::PreparedLight& p : prepared) active.push_back(options.prune ? p.reach : image);
-    const detail::ObstacleMap obstacles(scene, active);
+    const detail::ObstacleMap obstacles = course ? detail::ObstacleMap(scene, active) : detail::ObstacleMap(scene);
+    std::unique_ptr<detail::Kernel> kernel;
+    if (course) {
+        kernel = std::make_unique<detail::CourseKernel>(scene, obstacles, options.prune);
+    } else {
+        kernel = std::make_unique<detail::ModesKernel>(scene, obstacles, options);
+    }
     const double prepare_seconds = std::chrono::duration<double>(clock::now() - t0).count();
 
     RenderStats local;
     RenderStats& s = stats ? *stats : local;
     s = RenderStats{};
     s.prepare_seconds = prepare_seconds;
-    const detail::CourseKernel kernel(scene, obstacles, options.prune);
-    const detail::RenderJob job{kernel, obstacles.bounds(), prepared, options.max_threads, options.column_chunk};
+    const detail::RenderJob job{*kernel, image, prepared, options.max_threads, options.column_chunk};
     switch (options.engine) {
         case Engine::sequential: return detail::run_sequential(job, s);
         case Engine::lights: return detail::run_parallel_lights(job, s);
