@@ -19,9 +19,12 @@
 #include "raycaster/image.hpp"
 #include "raycaster/light.hpp"
 
+#include "test_support.hpp"
+
 namespace raycaster {
 namespace {
 
+using testing::TempDir;
 namespace fs = std::filesystem;
 
 std::vector<Light> parse(const std::string& text) { return parse_lights_json(text, "l.json"); }
@@ -285,25 +288,6 @@ TEST(ValidateLights, StrengthMustBeFiniteAndPositive) {
 }
 
 // ---- Files --------------------------------------------------------------------------------
-
-class TempDir {
-public:
-    TempDir() {
-        static int counter = 0;
-        path_ = fs::temp_directory_path() /
-                ("raycaster_lights_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-    fs::path path_;
-};
 
 template <class F>
 std::string invalid_argument_message(F&& f) {
