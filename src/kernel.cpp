@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "raycaster/color.hpp"
@@ -178,47 +179,31 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
     const bool clear = plan && plan->clear;
     const CourseShadowMap* map = plan && plan->map ? &*plan->map : nullptr;
 
-    for (int y = box.y0; y < box.y1; ++y) {
-        const std::int64_t dy = y - from.y;
-        for (int x = box.x0; x < box.x1; ++x) {
-            ++stats.pairs_considered;
-            if (obstacles_.solid_unchecked(x, y)) {
-                ++stats.obstacle_pixels;
-                continue;
-            }
-            const std::int64_t dx = x - from.x;
-            const std::int64_t d2 = dx * dx + dy * dy;
-            if (prune_ && d2 > prepared.max_d2) {
-                ++stats.culled_by_radius;
-                continue;
-            }
-            Color& sum = acc.at(x, y);
-            if (prune_ && sum == kWhite) {
-                ++stats.saturated;
-                continue;
-            }
-            const PixelLocation to{x, y};
-            bool lit;
-            if (to.adjacent_to(from)) {
-                ++stats.adjacent;
-                lit = true;
-            } else if (clear) {
-                ++stats.clear_boxes;
-                lit = true;
+    const std::int64_t max_d2 = prune_ ? prepared.max_d2 : std::numeric_limits<std::int64_t>::max();
+    const auto white = [](Color c) { return c == kWhite; };
+    for_each_receiver(obstacles_, acc, box, from, max_d2, prune_, white, stats,
+                      [&](int x, int y, std::int64_t d2, Color& sum) {
+        const PixelLocation to{x, y};
+        bool lit;
+        if (to.adjacent_to(from)) {
+            ++stats.adjacent;
+            lit = true;
+        } else if (clear) {
+            ++stats.clear_boxes;
+            lit = true;
+        } else {
+            const Verdict verdict = map ? map->decide(to) : Verdict::unknown;
+            if (verdict == Verdict::unknown) {
+                ++stats.walks;
+                lit = course_visible(from, to, solid, &steps);
             } else {
-                const Verdict verdict = map ? map->decide(to) : Verdict::unknown;
-                if (verdict == Verdict::unknown) {
-                    ++stats.walks;
-                    lit = course_visible(from, to, solid, &steps);
-                } else {
-                    ++stats.map_decided;
-                    lit = verdict == Verdict::lit;
-                }
-                if (!lit) ++stats.shadowed;
+                ++stats.map_decided;
+                lit = verdict == Verdict::lit;
             }
-            if (lit) sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
+            if (!lit) ++stats.shadowed;
         }
-    }
+        if (lit) sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
+    });
     stats.steps = steps;
     add_counts(totals, stats);
 }

@@ -220,6 +220,39 @@ private:
     bool prune_;
 };
 
+// The loop every kernel runs over a light's box: visits each pixel the light could
+// still change, counting the others into `stats` (pairs_considered, obstacle_pixels,
+// culled_by_radius, saturated). A pixel is skipped when it is solid, when d^2
+// exceeds max_d2 (pass INT64_MAX for no cull), or, with skip_saturated, when
+// is_saturated(its cell) holds. Calls visit(x, y, d2, cell) for the rest.
+template <class Cell, class IsSaturated, class Visit>
+void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box, PixelLocation from,
+                       std::int64_t max_d2, bool skip_saturated, IsSaturated&& is_saturated, RenderStats& stats,
+                       Visit&& visit) {
+    for (int y = box.y0; y < box.y1; ++y) {
+        const std::int64_t dy = y - from.y;
+        for (int x = box.x0; x < box.x1; ++x) {
+            ++stats.pairs_considered;
+            if (obstacles.solid_unchecked(x, y)) {
+                ++stats.obstacle_pixels;
+                continue;
+            }
+            const std::int64_t dx = x - from.x;
+            const std::int64_t d2 = dx * dx + dy * dy;
+            if (d2 > max_d2) {
+                ++stats.culled_by_radius;
+                continue;
+            }
+            Cell& cell = acc.at(x, y);
+            if (skip_saturated && is_saturated(cell)) {
+                ++stats.saturated;
+                continue;
+            }
+            visit(x, y, d2, cell);
+        }
+    }
+}
+
 // Adds b's counters into a (the timings and thread count are left alone).
 void add_counts(RenderStats& a, const RenderStats& b);
 

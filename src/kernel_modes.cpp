@@ -341,32 +341,15 @@ void ModesKernel::light_point(const PreparedLight& prepared, const LightPlan& p,
     const Light& light = prepared.light;
     const PixelLocation from = light.position;
     VisibilityCounts counts;
-    for (int y = box.y0; y < box.y1; ++y) {
-        const std::int64_t dy = y - from.y;
-        for (int x = box.x0; x < box.x1; ++x) {
-            ++stats.pairs_considered;
-            if (obstacles_.solid_unchecked(x, y)) {
-                ++stats.obstacle_pixels;
-                continue;
-            }
-            const std::int64_t dx = x - from.x;
-            const std::int64_t d2 = dx * dx + dy * dy;
-            if (d2 > p.max_d2) {
-                ++stats.culled_by_radius;
-                continue;
-            }
-            Cell& sum = acc.at(x, y);
-            if (options_.prune && saturated(sum)) {
-                ++stats.saturated;
-                continue;
-            }
-            if (!visibility.visible({x, y}, counts)) {
-                ++stats.shadowed;
-                continue;
-            }
-            add_light(sum, light.color, std::exp(-static_cast<double>(d2) / light.strength));
+    const auto full = [](const Cell& c) { return saturated(c); };
+    for_each_receiver(obstacles_, acc, box, from, p.max_d2, options_.prune, full, stats,
+                      [&](int x, int y, std::int64_t d2, Cell& sum) {
+        if (!visibility.visible({x, y}, counts)) {
+            ++stats.shadowed;
+            return;
         }
-    }
+        add_light(sum, light.color, std::exp(-static_cast<double>(d2) / light.strength));
+    });
     stats.clear_boxes += counts.shortcuts;
     stats.walks += counts.traversals;
     stats.steps += counts.steps;
@@ -385,47 +368,31 @@ void ModesKernel::light_sampled(const PreparedLight& prepared, const LightPlan& 
     const Box light_cells{from.x + pattern.light_cells.x0, from.y + pattern.light_cells.y0,
                           from.x + pattern.light_cells.x1, from.y + pattern.light_cells.y1};
     VisibilityCounts counts;
-    for (int y = box.y0; y < box.y1; ++y) {
-        const std::int64_t dy = y - from.y;
-        for (int x = box.x0; x < box.x1; ++x) {
-            ++stats.pairs_considered;
-            if (obstacles_.solid_unchecked(x, y)) {
-                ++stats.obstacle_pixels;
-                continue;
-            }
-            const std::int64_t dx = x - from.x;
-            if (dx * dx + dy * dy > p.max_d2) {
-                ++stats.culled_by_radius;
-                continue;
-            }
-            Cell& sum = acc.at(x, y);
-            if (options_.prune && saturated(sum)) {
-                ++stats.saturated;
-                continue;
-            }
-            // Every segment lies in the box spanned by the pixel and the light samples'
-            // cells; with no obstacle there (other than possibly none), none can be blocked.
-            const bool check =
-                occluders && !(options_.prune && obstacles_.clear(light_cells.unite({x, y, x + 1, y + 1})));
-            if (occluders && !check) ++stats.clear_boxes;
-            double k_sum = 0;  // summed in pair order: the same for every engine and thread
-            for (std::size_t i = 0; i < pattern.pairs; ++i) {
-                const SubPoint po = pattern.pixel_offsets[i % pixel_count];
-                const SubPoint lo = pattern.light_offsets[i % light_count];
-                const SubPoint a{std::int64_t{from.x} * q + lo.x, std::int64_t{from.y} * q + lo.y};
-                const SubPoint b{std::int64_t{x} * q + po.x, std::int64_t{y} * q + po.y};
-                if (check && !exact_segment_clear(obstacles_, a, b, q, from, counts)) continue;
-                const auto ex = static_cast<double>(b.x - a.x);
-                const auto ey = static_cast<double>(b.y - a.y);
-                k_sum += std::exp(-((ex * ex + ey * ey) / q2) / light.strength);
-            }
-            if (k_sum == 0) {
-                ++stats.shadowed;
-                continue;
-            }
-            add_light(sum, light.color, k_sum / static_cast<double>(pattern.pairs));
+    const auto full = [](const Cell& c) { return saturated(c); };
+    for_each_receiver(obstacles_, acc, box, from, p.max_d2, options_.prune, full, stats,
+                      [&](int x, int y, std::int64_t, Cell& sum) {
+        // Every segment lies in the box spanned by the pixel and the light samples'
+        // cells; with no obstacle there (other than possibly none), none can be blocked.
+        const bool check =
+            occluders && !(options_.prune && obstacles_.clear(light_cells.unite({x, y, x + 1, y + 1})));
+        if (occluders && !check) ++stats.clear_boxes;
+        double k_sum = 0;  // summed in pair order: the same for every engine and thread
+        for (std::size_t i = 0; i < pattern.pairs; ++i) {
+            const SubPoint po = pattern.pixel_offsets[i % pixel_count];
+            const SubPoint lo = pattern.light_offsets[i % light_count];
+            const SubPoint a{std::int64_t{from.x} * q + lo.x, std::int64_t{from.y} * q + lo.y};
+            const SubPoint b{std::int64_t{x} * q + po.x, std::int64_t{y} * q + po.y};
+            if (check && !exact_segment_clear(obstacles_, a, b, q, from, counts)) continue;
+            const auto ex = static_cast<double>(b.x - a.x);
+            const auto ey = static_cast<double>(b.y - a.y);
+            k_sum += std::exp(-((ex * ex + ey * ey) / q2) / light.strength);
         }
-    }
+        if (k_sum == 0) {
+            ++stats.shadowed;
+            return;
+        }
+        add_light(sum, light.color, k_sum / static_cast<double>(pattern.pairs));
+    });
     stats.walks += counts.traversals;
     stats.steps += counts.steps;
 }
