@@ -12,11 +12,11 @@
 
 namespace raycaster::detail {
 
-ObstacleMap::ObstacleMap(const Image& scene, Tables tables) : width_(scene.width()), height_(scene.height()) {
+ObstacleMap::ObstacleMap(const Image& scene) : width_(scene.width()), height_(scene.height()) {
     flags_.resize(scene.pixels().size());
     mark_solid(scene, bounds());
     mark_boundary(bounds());
-    if (tables == Tables::with_summed_area) build_summed_area();
+    build_summed_area();
 }
 
 ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active)

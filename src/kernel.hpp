@@ -37,16 +37,13 @@ struct Box {
 // this box" costs four reads.
 class ObstacleMap {
 public:
-    // Whether to build the summed-area table (4 bytes per pixel) that makes clear()
-    // O(1); without it clear() scans the box.
-    enum class Tables { with_summed_area, masks_only };
+    // Masks and the summed-area table (4 bytes per pixel) over the whole image.
+    explicit ObstacleMap(const Image& scene);
 
-    explicit ObstacleMap(const Image& scene, Tables tables = Tables::with_summed_area);
-
-    // Masks only, and only within `active` (and one pixel around it, for the
-    // boundary flags): the cost follows the lights' reach. Outside, cells read
-    // as open, and any() counts only the obstacles inside; callers must not ask
-    // about cells beyond the active boxes grown by one.
+    // Masks only, and only near `active`, so the cost follows the lights' reach:
+    // solid() holds within the active boxes grown by two pixels, boundary() within
+    // them grown by one. Farther out cells read as open and any() does not count
+    // them, so callers must not ask there.
     ObstacleMap(const Image& scene, const std::vector<Box>& active);
 
     int width() const { return width_; }

@@ -1,6 +1,5 @@
 #include "kernel_modes.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -8,7 +7,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "engines/engines.hpp"
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
 #include "visibility/exact.hpp"

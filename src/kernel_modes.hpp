@@ -68,7 +68,6 @@ std::uint8_t precise_shade_channel(std::uint64_t illumination, std::uint8_t scen
 
 // The largest radius (pixels) an area light may have: keeps sample coordinates far
 // inside 64-bit range and the sample pattern meaningful.
-inline constexpr double kMaxLightRadius = 65536.0;
 // The largest N for --samples (N x N points per pixel).
 inline constexpr int kMaxSamples = 64;
 

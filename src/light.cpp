@@ -68,7 +68,7 @@ const json& required(const json& entry, const LightContext& at, const char* name
 }
 
 // Pixel coordinates: integers (3.0 is refused: a fraction cannot name a pixel),
-// not negative, below 2^30 here; the scene's own bounds are checked by
+// from 0 to 2^30 here; the scene's own bounds are checked by
 // validate_lights once the scene is known.
 int parse_coordinate(const json& value, const LightContext& at, const char* name) {
     if (!value.is_number_integer()) {
@@ -133,10 +133,11 @@ Light parse_light(const json& entry, const LightContext& at) {
     light.position.y = parse_coordinate(required(entry, at, "y"), at, "y");
     light.color = parse_color(required(entry, at, "color"), at);
     light.strength = parse_positive_number(required(entry, at, "strength"), at, "strength");
-    // Optional: an area light's radius in pixels (issue 4), finite and >= 0, default 0.
+    // Optional: an area light's radius in pixels (issue 4), 0 <= radius <= kMaxLightRadius, default 0.
     if (const auto it = entry.find("radius"); it != entry.end()) {
-        if (!it->is_number() || !(std::isfinite(it->get<double>()) && it->get<double>() >= 0)) {
-            throw std::invalid_argument(at.field("radius") + " must be a finite number >= 0, got " + quote(*it));
+        if (!it->is_number() || !(std::isfinite(it->get<double>()) && it->get<double>() >= 0 &&
+                                  it->get<double>() <= kMaxLightRadius)) {
+            throw std::invalid_argument(at.field("radius") + " must be a number from 0 to 65536, got " + quote(*it));
         }
         light.radius = it->get<double>();
     }

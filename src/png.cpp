@@ -8,6 +8,7 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <iterator>
 #include <limits>
 #include <memory>
@@ -206,6 +207,20 @@ Image read_png(const std::string& path, std::int64_t max_pixels) {
     return decode_png(bytes, path, max_pixels);
 }
 
+namespace {
+
+// The process's umask, without changing it (022 where /proc does not say).
+mode_t current_umask() {
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    while (std::getline(status, line)) {
+        if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::stoul(line.substr(6), nullptr, 8));
+    }
+    return 022;
+}
+
+}  // namespace
+
 std::string encode_png(const Image& image) {
     // stb_image_write sizes its buffers with int: keep the filtered scanlines
     // ((3 * width + 1) * height bytes) well below INT_MAX so nothing overflows.
@@ -243,10 +258,10 @@ void write_png(const std::string& path, const Image& image) {
         throw std::runtime_error(path + ": " + what + ": " + std::strerror(err));
     };
     // mkstemp creates the file 0600; a render is an ordinary output file, so give
-    // it the mode open(O_CREAT, 0666) would. Reading the umask means setting it:
-    // the CLI does this on its only thread, so nothing else can see the change.
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
+    // it the mode open(O_CREAT, 0666) would. The umask is read from
+    // /proc/self/status rather than by setting it, which would race with other
+    // threads creating files.
+    const mode_t mask = current_umask();
     if (::fchmod(fd, 0666 & ~mask) != 0) fail("cannot set permissions", errno);
     std::size_t done = 0;
     while (done < bytes.size()) {

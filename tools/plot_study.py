@@ -448,7 +448,7 @@ def findings(tables):
                  "of columns; with the lights in a group near the left edge the work per column is no longer "
                  "even (walk lengths, radius culling and shortcuts depend on the distance to the lights), so the "
                  "thread whose block lies far from the lights finishes early and waits. Dealing small chunks of "
-                 "columns round-robin spreads the expensive columns over every thread. The light engine splits "
+                 "columns handed out as threads free up spreads the expensive columns over every thread. The light engine splits "
                  "lights, whose costs stay similar when they sit together.")
     summary = peer_summary(tables)
     if summary:
@@ -496,7 +496,7 @@ IMPLEMENTATION = (
     "obstacle pixels, no obstacle near the segment) and walks the rest with the course's float walk. Three "
     "schedulers share it: sequential (no threading code), light-parallel (pthreads, each a contiguous share of "
     "the lights lit into private buffers over their reach, merged under a pthread mutex) and column-parallel "
-    "(pthreads, each a contiguous block of columns, or chunks dealt round-robin on request; no merge). Every "
+    "(pthreads, each a contiguous block of columns, or chunks handed to whichever thread is free, on request; no merge). Every "
     "engine gives the same bits; the harness checks that "
     "every measured image equals the course-exact one.")
 

@@ -30,6 +30,9 @@ struct PixelLocation {
     friend constexpr bool operator==(PixelLocation, PixelLocation) = default;
 };
 
+// The largest area-light radius accepted, in pixels.
+inline constexpr double kMaxLightRadius = 65536.0;
+
 // A point light. Its contribution at distance d is colour * exp(-d^2 / strength).
 struct Light {
     Color color = kWhite;

@@ -77,14 +77,17 @@ struct RenderStats {
     double shade_seconds = 0;            // the final shading pass
 };
 
-// Renders `scene` lit by `lights`: each non-obstacle pixel receives the saturating
-// sum of the contributions of the lights whose course walk reaches it, shaded by
-// the scene's own colour; obstacle pixels are black (see raycaster.hpp for the
-// rules). Zero lights give a black image.
-// Throws std::invalid_argument when options.max_threads < 1, when the scene is
-// empty, or when a light lies outside the scene or has a strength that is not
-// finite and positive; std::system_error when a thread cannot be started (the
-// threads already started are joined first).
+// Renders `scene` lit by `lights`. With the default options this is the course
+// model: each non-obstacle pixel receives the saturating sum of the contributions
+// of the lights whose course walk reaches it, shaded by the scene's own colour;
+// obstacle pixels are black (see raycaster.hpp for the rules). Other visibility,
+// shading and samples options select the accuracy modes (README, quality.hpp).
+// Zero lights give a black image.
+// Throws std::invalid_argument when options.max_threads < 1, column_chunk < 0 or
+// samples is out of range (or > 1 without exact visibility), when the scene is
+// empty, or when a light lies outside the scene, has a strength that is not finite
+// and positive, or a radius outside [0, kMaxLightRadius]; std::system_error when a
+// thread cannot be started (the threads already started are joined first).
 Image render(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options = {},
              RenderStats* stats = nullptr);
 

@@ -312,6 +312,9 @@ int run(int argc, char** argv) {
     } catch (const std::system_error& e) {
         std::cerr << "raycaster: error: " << e.what() << "; nothing was written to " << output << "\n";
         return kExitFailure;
+    } catch (const std::invalid_argument& e) {  // the library refused the input
+        std::cerr << "raycaster: error: " << e.what() << "\n";
+        return kExitUsage;
     } catch (const std::exception& e) {
         std::cerr << "raycaster: error: " << e.what() << "\n";
         return kExitFailure;

@@ -120,7 +120,7 @@ std::string timing_usage() {
            "  --engines E,...        sequential, lights, columns (default all three)\n"
            "  --layouts L,...        assignment (default) and/or cluster (8 lights near the left edge)\n"
            "  --column-chunks N,...  columns engine: 0 = one block per thread (default), N = chunks of N\n"
-           "                         columns dealt round-robin\n"
+           "                         columns handed to whichever thread is free\n"
            "  --strength S,...       light strength, the divisor in exp(-d^2/S) (default 1e5)\n"
            "  --scene FILE.png       measure this scene instead of generated ones (repeatable)\n"
            "  --peer P,...           also measure naive (prune off) and/or libtcod (FOV_SHADOW)\n"

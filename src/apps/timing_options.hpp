@@ -92,7 +92,7 @@ struct SceneConfig {
 struct PlannedRun {
     Engine engine = Engine::sequential;
     int threads = 1;
-    int column_chunk = 0;  // columns engine: 0 one block per thread, N > 0 chunks of N columns dealt round-robin
+    int column_chunk = 0;  // columns engine: 0 one block per thread, N > 0 chunks of N columns handed to whichever thread is free
     bool operator==(const PlannedRun&) const = default;
 };
 

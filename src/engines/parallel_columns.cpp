@@ -25,17 +25,33 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // first block that needs it, and shared: block t visits the lights starting
     // at its own offset, so the blocks build different lights' maps at the same
     // time. Visiting order does not matter: the buffer's addition is order-free.
+    // Each setup is freed as soon as the last block that needs it is done, so the
+    // shadow maps alive at once stay few however many lights there are.
     struct Shared {
         PthreadMutex mutex;
         bool built = false;
+        std::size_t users = 0;  // blocks or chunks still to light this light
         std::unique_ptr<const LightSetup> setup;
     };
     const std::size_t count = job.lights.size();
+    const std::size_t chunk = static_cast<std::size_t>(job.column_chunk);
     std::vector<Shared> setups(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        const Box b = boxes[i].intersect(job.image);
+        if (b.empty()) continue;
+        const auto x0 = static_cast<std::size_t>(b.x0), x1 = static_cast<std::size_t>(b.x1);
+        if (chunk > 0) {
+            setups[i].users = (x1 - 1) / chunk - x0 / chunk + 1;
+        } else {
+            for (std::size_t t = 0; t < threads; ++t) {
+                const Range r = split(width, threads, t);
+                if (r.begin < x1 && x0 < r.end) ++setups[i].users;
+            }
+        }
+    }
     // Column blocks: one contiguous block per thread, or chunks of column_chunk
     // columns handed out one at a time to whichever thread asks next, so that a
     // slower core or a costlier region simply takes fewer chunks.
-    const std::size_t chunk = static_cast<std::size_t>(job.column_chunk);
     std::atomic<std::size_t> next_chunk{0};
     run_on_threads(threads, [&](std::size_t t) {
         const std::size_t first = split(count, threads, t).begin;
@@ -66,6 +82,8 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     setup = setups[i].setup.get();
                 }
                 job.kernel.light(job.lights[i], setup, columns, *buffer, per_thread[t]);
+                PthreadMutex::Lock lock(setups[i].mutex);
+                if (--setups[i].users == 0) setups[i].setup.reset();
             }
             shade_reached(job, *buffer, boxes, columns, out);
         }

@@ -50,7 +50,7 @@ CourseShadowMap::CourseShadowMap(const ObstacleMap& obstacles, PixelLocation lig
     while (down_ < area.y1 && !obstacles.solid_unchecked(light.x, down_)) ++down_;
 
     const int reach = std::max({light.x - area.x0, area.x1 - light.x, light.y - area.y0, area.y1 - light.y});
-    bins_ = std::clamp(16 * reach, 64, kMaxBins);
+    bins_ = static_cast<int>(std::clamp<std::int64_t>(std::int64_t{16} * reach, 64, kMaxBins));
     for (Quadrant& q : quadrants_) {
         q.first_touch2.assign(static_cast<std::size_t>(bins_), kInfinity);
         q.blocked2.assign(static_cast<std::size_t>(bins_), kInfinity);

@@ -24,7 +24,7 @@
 // obstacle a ray meets, so only those are entered into the map.
 //
 // On the light's own row or column the walk is the straight run of cells between
-// L and P's block, answered exactly from the summed-area table.
+// L and P's block, answered exactly from the nearest obstacle on each side of L.
 #pragma once
 
 #include <cstdint>
@@ -40,7 +40,7 @@ class CourseShadowMap {
 public:
     // A map for rays from `light` to the pixels of `receivers` (clipped to the
     // image). `light` must lie in the image. Reads obstacles only in the box
-    // spanned by the light and the receivers, grown by one pixel.
+    // spanned by the light and the receivers, grown by two pixels.
     CourseShadowMap(const ObstacleMap& obstacles, PixelLocation light, Box receivers);
 
     // The course walk's verdict for pixel p (one of the receivers, not adjacent
@@ -66,7 +66,7 @@ private:
     Quadrant quadrants_[4];  // index: (dx < 0) + 2 * (dy < 0)
     std::uint64_t cells_ = 0;
     // The nearest solid cell on each side of L along its row and column (L itself
-    // excluded), or a sentinel beyond the image.
+    // excluded), or a sentinel just beyond the scanned area.
     int left_ = 0, right_ = 0, up_ = 0, down_ = 0;
 };
 

@@ -11,11 +11,11 @@
 // Where it errs: interpolation blurs shadow edges a little more with every column,
 // so far from an obstacle its shadow edge can be off by a pixel or more, and the
 // shadow of a thin obstacle fades (falls below one half) far away. The accuracy
-// study measures it: `timing --accuracy` (seed 1, four 96 x 64 scenes, 2-core
-// machine) gave fast a mean absolute error of 3.90 (0-255, against exact + precise
-// + 16 x 16 samples) in 1.4 ms, the course model 5.95 in 2.2 ms, exact visibility
-// 2.57 in 5.5 ms: cheaper than the course model and, there, closer to the truth,
-// because the course walk's half-pixel offset costs more than the blur.
+// study measures it (`timing --accuracy`, seed 1, four 96 x 64 scenes; the README
+// has the numbers of a run): fast's mean absolute error is 3.90 (0-255, against
+// exact + precise + 16 x 16 samples), the course model's 5.95, exact visibility's
+// 2.57, and fast is the cheapest: cheaper than the course model and, there, closer
+// to the truth, because the course walk's half-pixel offset costs more than the blur.
 //
 // Same shape as the other strategies: built once per (light, box), then asked
 // `visible(pixel, counts)`. The field covers the bounding box of the light and the

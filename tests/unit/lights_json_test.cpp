@@ -54,6 +54,22 @@ bool starts_with(const std::string& s, const std::string& prefix) { return s.rfi
 
 // ---- What parses ------------------------------------------------------------------------
 
+TEST(LightsJson, RadiusFromZeroTo65536) {
+    const std::string light = R"({"lights": [{"x": 1, "y": 1, "color": [9, 9, 9], "strength": 5, "radius": )";
+    EXPECT_EQ(parse(light + "0}]}")[0].radius, 0.0);
+    EXPECT_EQ(parse(light + "65536}]}")[0].radius, 65536.0);
+    for (const char* bad : {"-1", "65536.5", "1e6", "\"2\""}) {
+        SCOPED_TRACE(bad);
+        try {
+            parse(light + bad + "}]}");
+            ADD_FAILURE() << "radius " << bad << " was accepted";
+        } catch (const std::invalid_argument& e) {
+            EXPECT_TRUE(starts_with(e.what(), "l.json: light 0: \"radius\" must be a number from 0 to 65536"))
+                << e.what();
+        }
+    }
+}
+
 TEST(LightsJson, ParsesEveryField) {
     const auto lights = parse(R"({"lights": [{"x": 8, "y": 2, "color": [255, 128, 1], "strength": 50.5}]})");
     ASSERT_EQ(lights.size(), 1u);
