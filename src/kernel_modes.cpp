@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "format.hpp"
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
 #include "visibility/exact.hpp"
@@ -14,13 +15,6 @@
 
 namespace raycaster::detail {
 namespace {
-
-std::string format_double(double v) {
-    std::ostringstream out;
-    out.precision(17);
-    out << v;
-    return out.str();
-}
 
 // No obstacle anywhere: nothing to decide. The kernel picks this strategy instead
 // of running any visibility code when the scene has no obstacles.

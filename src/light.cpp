@@ -10,10 +10,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "format.hpp"
+
 #include "input_file.hpp"
 #include "raycaster/image.hpp"
 
 namespace raycaster {
+
+using detail::format_double;
+
 namespace {
 
 using json = nlohmann::json;
@@ -33,13 +38,6 @@ std::string quote(const json& value) {
 
 std::string quote_key(const std::string& key) {
     return "\"" + (key.size() > kQuoteLimit ? key.substr(0, kQuoteLimit) + "..." : key) + "\"";
-}
-
-std::string format_double(double v) {
-    std::ostringstream out;
-    out.precision(17);
-    out << v;
-    return out.str();
 }
 
 // Where a message is about: "<source>: light <index>".

@@ -12,6 +12,7 @@
 #include <vector>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "raycaster/image.hpp"
@@ -64,6 +65,17 @@ public:
 private:
     std::filesystem::path path_;
 };
+
+// The message of the std::invalid_argument that `f` throws ("" if it throws none).
+template <class F>
+std::string invalid_argument_message(F&& f) {
+    try {
+        f();
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "";
+}
 
 inline std::string describe(Color c) {
     std::ostringstream out;

@@ -24,6 +24,7 @@
 namespace raycaster {
 namespace {
 
+using testing::invalid_argument_message;
 using testing::TempDir;
 namespace fs = std::filesystem;
 
@@ -304,16 +305,6 @@ TEST(ValidateLights, StrengthMustBeFiniteAndPositive) {
 }
 
 // ---- Files --------------------------------------------------------------------------------
-
-template <class F>
-std::string invalid_argument_message(F&& f) {
-    try {
-        f();
-    } catch (const std::invalid_argument& e) {
-        return e.what();
-    }
-    return "";
-}
 
 TEST(LoadLightsFile, ReadsAndNamesTheFileInMessages) {
     TempDir dir;

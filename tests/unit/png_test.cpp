@@ -32,6 +32,7 @@
 namespace raycaster {
 namespace {
 
+using testing::invalid_argument_message;
 using testing::TempDir;
 namespace fs = std::filesystem;
 using testing::make_png;
@@ -43,17 +44,6 @@ std::span<const std::uint8_t> as_bytes(const std::string& s) {
 
 Image decode(const std::string& png, std::int64_t max_pixels = kDefaultMaxPixels) {
     return decode_png(as_bytes(png), "test.png", max_pixels);
-}
-
-// The message of the std::invalid_argument that `f` throws ("" if it throws none).
-template <class F>
-std::string invalid_argument_message(F&& f) {
-    try {
-        f();
-    } catch (const std::invalid_argument& e) {
-        return e.what();
-    }
-    return "";
 }
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
