@@ -107,9 +107,7 @@ PreparedLight prepare_light(const Light& light, Box image) {
         }
         p.max_d2 = lo;
     }
-    auto r = static_cast<std::int64_t>(std::sqrt(static_cast<double>(p.max_d2)));
-    while (r * r > p.max_d2) --r;
-    while ((r + 1) * (r + 1) <= p.max_d2) ++r;
+    const std::int64_t r = integer_sqrt(p.max_d2);
     const auto clamp = [](std::int64_t v, int lo, int hi) {
         return static_cast<int>(std::clamp<std::int64_t>(v, lo, hi));
     };
@@ -202,7 +200,8 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
             }
             if (!lit) ++stats.shadowed;
         }
-        if (lit) sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
+        if (!lit) return;
+        sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
     });
     stats.steps = steps;
     add_counts(totals, stats);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -12,6 +13,14 @@
 #include "raycaster/render.hpp"
 
 namespace raycaster::detail {
+
+// floor(sqrt(v)) for 0 <= v < 2^62, exactly (the double estimate corrected by integers).
+inline std::int64_t integer_sqrt(std::int64_t v) {
+    auto r = static_cast<std::int64_t>(std::sqrt(static_cast<double>(v)));
+    while (r > 0 && r * r > v) --r;
+    while ((r + 1) * (r + 1) <= v) ++r;
+    return r;
+}
 
 // An inclusive-exclusive pixel rectangle [x0, x1) x [y0, y1).
 struct Box {
@@ -55,6 +64,9 @@ public:
         return x >= 0 && y >= 0 && x < width_ && y < height_ && (flags_[index(x, y)] & kSolid) != 0;
     }
     bool solid_unchecked(int x, int y) const { return (flags_[index(x, y)] & kSolid) != 0; }
+    // Row y's flags, indexed by x (0 <= y < height), and the solid bit of a flag.
+    const std::uint8_t* row(int y) const { return flags_.data() + index(0, y); }
+    static constexpr bool is_solid_flag(std::uint8_t flags) { return (flags & kSolid) != 0; }
     // A solid cell with at least one open 8-neighbour (cells outside the image are
     // open): the only kind of cell a ray through open space can meet first.
     bool boundary(int x, int y) const {
@@ -226,28 +238,48 @@ template <class Cell, class IsSaturated, class Visit>
 void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box, PixelLocation from,
                        std::int64_t max_d2, bool skip_saturated, IsSaturated&& is_saturated, RenderStats& stats,
                        Visit&& visit) {
+    if (box.empty()) return;
+    const std::int64_t width = box.x1 - box.x0;
+    stats.pairs_considered += static_cast<std::uint64_t>(box.area());
+    // Counted in locals: the cells' stores could alias the caller's counters.
+    std::uint64_t solid = 0, saturated = 0, culled = 0;
     for (int y = box.y0; y < box.y1; ++y) {
         const std::int64_t dy = y - from.y;
-        for (int x = box.x0; x < box.x1; ++x) {
-            ++stats.pairs_considered;
-            if (obstacles.solid_unchecked(x, y)) {
-                ++stats.obstacle_pixels;
+        // The row's pixels within the cull: |dx| <= reach, the largest with
+        // dx^2 <= max_d2 - dy^2 (none when that is negative).
+        const std::int64_t left = max_d2 - dy * dy;
+        if (left < 0) {
+            culled += static_cast<std::uint64_t>(width);
+            continue;
+        }
+        constexpr std::int64_t kNoCull = std::int64_t{1} << 62;  // beyond any image's d^2
+        const std::int64_t reach = left >= kNoCull ? kNoCull : integer_sqrt(left);
+        const int x0 = static_cast<int>(std::max<std::int64_t>(box.x0, from.x - reach));
+        const int x1 = static_cast<int>(std::min<std::int64_t>(box.x1, from.x + reach + 1));
+        if (x0 >= x1) {
+            culled += static_cast<std::uint64_t>(width);
+            continue;
+        }
+        culled += static_cast<std::uint64_t>(width - (x1 - x0));
+        const std::uint8_t* flags = obstacles.row(y);
+        Cell* cells = &acc.at(x0, y) - x0;
+        for (int x = x0; x < x1; ++x) {
+            if (ObstacleMap::is_solid_flag(flags[x])) {
+                ++solid;
+                continue;
+            }
+            Cell& cell = cells[x];
+            if (skip_saturated && is_saturated(cell)) {
+                ++saturated;
                 continue;
             }
             const std::int64_t dx = x - from.x;
-            const std::int64_t d2 = dx * dx + dy * dy;
-            if (d2 > max_d2) {
-                ++stats.culled_by_radius;
-                continue;
-            }
-            Cell& cell = acc.at(x, y);
-            if (skip_saturated && is_saturated(cell)) {
-                ++stats.saturated;
-                continue;
-            }
-            visit(x, y, d2, cell);
+            visit(x, y, dx * dx + dy * dy, cell);
         }
     }
+    stats.obstacle_pixels += solid;
+    stats.saturated += saturated;
+    stats.culled_by_radius += culled;
 }
 
 // Adds b's counters into a (the timings and thread count are left alone).
