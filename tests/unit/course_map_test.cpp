@@ -151,3 +151,25 @@ TEST(CourseShadowMap, AxisRunsAreExact) {
 
 }  // namespace
 }  // namespace raycaster::detail
+
+// The kernel's per-row cull uses floor(sqrt(v)): checked against its definition,
+// r * r <= v < (r + 1) * (r + 1), on every small value and around large squares,
+// where a double square root alone can be one off.
+TEST(IntegerSqrt, IsTheFloorOfTheSquareRoot) {
+    using raycaster::detail::integer_sqrt;
+    for (std::int64_t v = 0; v <= 200000; ++v) {
+        const std::int64_t r = integer_sqrt(v);
+        ASSERT_LE(r * r, v) << v;
+        ASSERT_GT((r + 1) * (r + 1), v) << v;
+    }
+    for (std::int64_t s : {std::int64_t{46341}, std::int64_t{3037000}, std::int64_t{94906265},
+                           std::int64_t{2147483647}, (std::int64_t{1} << 31) - 2}) {
+        for (std::int64_t v : {s * s - 1, s * s, s * s + 1}) {
+            const std::int64_t r = integer_sqrt(v);
+            EXPECT_LE(r * r, v) << v;
+            EXPECT_GT((r + 1) * (r + 1), v) << v;
+        }
+        EXPECT_EQ(integer_sqrt(s * s), s);
+        EXPECT_EQ(integer_sqrt(s * s - 1), s - 1);
+    }
+}
