@@ -121,7 +121,9 @@ Image raycast_parallel_lights(const Image& scene, const std::vector<Light>& ligh
 }
 
 Image raycast_parallel_columns(const Image& scene, const std::vector<Light>& lights, int max_threads) {
-    return render(scene, lights, {Engine::columns, max_threads});
+    RenderOptions options{Engine::columns, max_threads};
+    options.column_chunk = 0;  // the assignment's contiguous blocks
+    return render(scene, lights, options);
 }
 
 }  // namespace raycaster

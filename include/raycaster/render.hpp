@@ -40,12 +40,18 @@ Shading parse_shading(std::string_view name);        // throws std::invalid_argu
 std::string_view visibility_name(Visibility v);
 std::string_view shading_name(Shading s);
 
+// The columns engine's default chunk: 64 columns, handed to whichever thread is
+// free. Measured against one block per thread (README, "Engines"): as fast on equal
+// cores, faster where cores or regions are uneven.
+inline constexpr int kDefaultColumnChunk = 64;
+
 struct RenderOptions {
     Engine engine = Engine::sequential;  // which scheduler runs the kernel
     int max_threads = 1;                 // upper bound on threads for the parallel engines; >= 1
-    int column_chunk = 0;  // columns engine: 0 gives each thread one contiguous block (the
-                           // assignment's); N > 0 hands out chunks of N columns to whichever
-                           // thread is free, which balances uneven work and uneven cores
+    int column_chunk = kDefaultColumnChunk;  // columns engine: N > 0 hands out chunks of N
+                           // columns to whichever thread is free, which balances uneven work
+                           // and uneven cores; 0 gives each thread one contiguous block (the
+                           // assignment's, and raycast_parallel_columns')
     bool prune = true;  // exact shortcuts (radius cull, obstacle-free boxes, saturation);
                         // false walks every (pixel, light) pair: the reference path
     Visibility visibility = Visibility::course;  // which visibility rule decides shadows

@@ -219,6 +219,10 @@ int run(int argc, char** argv) {
                    "Maximum threads for the parallel engines (default: the core count; at most " +
                        std::to_string(kMaxThreads) + " are used)")
         ->capture_default_str();
+    std::string chunk_text = std::to_string(kDefaultColumnChunk);
+    app.add_option("--column-chunk", chunk_text,
+                   "Columns engine: chunks of N columns for whichever thread is free; 0 = one block per thread")
+        ->capture_default_str();
     app.add_option("--max-pixels", max_pixels_text, "Largest scene accepted, in pixels (checked before decoding)")
         ->capture_default_str();
     app.add_flag("--stats", stats, "Print what the render did and where the time went to stderr");
@@ -237,10 +241,19 @@ int run(int argc, char** argv) {
 
     long threads = 1;
     std::int64_t max_pixels = kDefaultMaxPixels;
+    long column_chunk = kDefaultColumnChunk;
     try {
         app.parse(argc, argv);
         threads = parse_positive(threads_text, "--threads", kMaxThreads);
         max_pixels = parse_positive(max_pixels_text, "--max-pixels", std::numeric_limits<long>::max());
+        // 0, or a positive count (chunks wider than the image act as one block).
+        const std::size_t sign = !chunk_text.empty() && chunk_text[0] == '+' ? 1 : 0;
+        const bool zero = chunk_text.size() > sign && chunk_text.find_first_not_of('0', sign) == std::string::npos;
+        try {
+            column_chunk = zero ? 0 : parse_positive(chunk_text, "--column-chunk", std::numeric_limits<int>::max());
+        } catch (const UsageError&) {
+            throw UsageError("--column-chunk must be 0 or a positive integer, got '" + chunk_text + "'");
+        }
         if (output.empty()) throw UsageError("--output must not be empty");
     } catch (const CLI::ParseError& e) {
         const int code = app.exit(e);
@@ -281,6 +294,7 @@ int run(int argc, char** argv) {
     RenderOptions options;
     options.engine = parse_engine(engine_text);
     options.max_threads = static_cast<int>(threads);
+    options.column_chunk = static_cast<int>(column_chunk);
     options.prune = !no_prune;
     if (!quality_text.empty()) apply_quality(parse_quality(quality_text), options);
     if (!visibility_text.empty()) options.visibility = parse_visibility(visibility_text);

@@ -119,8 +119,8 @@ std::string timing_usage() {
            "  --threads N,...        thread counts for the parallel engines (default: the core count)\n"
            "  --engines E,...        sequential, lights, columns (default all three)\n"
            "  --layouts L,...        assignment (default) and/or cluster (8 lights near the left edge)\n"
-           "  --column-chunks N,...  columns engine: 0 = one block per thread (default), N = chunks of N\n"
-           "                         columns handed to whichever thread is free\n"
+           "  --column-chunks N,...  columns engine: 0 = one block per thread, N = chunks of N columns\n"
+           "                         handed to whichever thread is free (default: the library's, 64)\n"
            "  --strength S,...       light strength, the divisor in exp(-d^2/S) (default 1e5)\n"
            "  --scene FILE.png       measure this scene instead of generated ones (repeatable)\n"
            "  --peer P,...           also measure naive (prune off) and/or libtcod (FOV_SHADOW)\n"
@@ -338,7 +338,7 @@ std::vector<PlannedConfig> make_plan(const TimingOptions& o, int cores) {
                          const std::vector<int>& lights, const std::vector<double>& densities,
                          const std::vector<int>& threads) {
         const std::vector<PlannedRun> runs =
-            runs_for(engines, threads, o.column_chunks.empty() ? std::vector<int>{0} : o.column_chunks);
+            runs_for(engines, threads, o.column_chunks.empty() ? std::vector<int>{kDefaultColumnChunk} : o.column_chunks);
         for (const double strength : strengths) {
             if (!o.scenes.empty()) {
                 for (const std::string& file : o.scenes) {

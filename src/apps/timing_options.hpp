@@ -42,7 +42,7 @@ struct TimingOptions {
     std::vector<double> densities;     // --densities 0,0.1,0.3 (in [0, 1))
     std::vector<int> threads;          // --threads 1,2,4,8 (>= 1)
     std::vector<Engine> engines;       // --engines sequential,lights,columns
-    std::vector<int> column_chunks;    // --column-chunks 0,8: the columns engine's chunking (default 0)
+    std::vector<int> column_chunks;    // --column-chunks 0,8: the columns engine's chunking (default kDefaultColumnChunk)
     std::vector<double> strengths;     // --strength S[,S...] (finite, > 0)
     std::vector<Layout> layouts;       // --layouts assignment,cluster (default assignment)
     std::vector<std::string> scenes;   // --scene FILE.png (repeatable): instead of generated scenes
@@ -92,7 +92,7 @@ struct SceneConfig {
 struct PlannedRun {
     Engine engine = Engine::sequential;
     int threads = 1;
-    int column_chunk = 0;  // columns engine: 0 one block per thread, N > 0 chunks of N columns handed to whichever thread is free
+    int column_chunk = 0;  // columns engine: 0 one block per thread, N > 0 chunks of N columns handed to whichever thread is free (0 for the other engines)
     bool operator==(const PlannedRun&) const = default;
 };
 

@@ -209,6 +209,31 @@ TEST(CliUsage, ThreadsMustBeAPositiveInteger) {
     }
 }
 
+TEST(CliUsage, ColumnChunkIsZeroOrAPositiveInteger) {
+    Fixture f;
+    for (const char* value : {"-1", "x", "", "1.5"}) {
+        SCOPED_TRACE(std::string("--column-chunk '") + value + "'");
+        const Result r = run_cli({f.scene, "--lights", f.lights, "-o", f.out, "--column-chunk", value}, f.dir);
+        EXPECT_EQ(r.exit_code, 2);
+        EXPECT_TRUE(contains(r.err, std::string("raycaster: error: --column-chunk must be 0 or a positive integer, "
+                                                "got '") + value + "'"))
+            << r.err;
+        f.expect_nothing_written();
+    }
+    // 0 (one block per thread), 1 and a chunk wider than the scene all give the same image.
+    std::string first;
+    for (const char* value : {"0", "+0", "1", "64", "99999999999999999999"}) {
+        SCOPED_TRACE(std::string("--column-chunk '") + value + "'");
+        const Result r = run_cli({f.scene, "--lights", f.lights, "-o", f.out, "--engine", "columns", "--threads", "3",
+                                  "--column-chunk", value},
+                                 f.dir);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const std::string bytes = read_file(f.out);
+        if (first.empty()) first = bytes;
+        EXPECT_EQ(bytes, first);
+    }
+}
+
 TEST(CliUsage, MaxPixelsMustBeAPositiveInteger) {
     Fixture f;
     const Result r = run_cli({f.scene, "--lights", f.lights, "-o", f.out, "--max-pixels", "0"}, f.dir);

@@ -198,7 +198,8 @@ TEST(Plan, SequentialIgnoresThreadCounts) {
 TEST(Plan, UnspecifiedThreadsUseTheCores) {
     const std::vector<PlannedConfig> plan = make_plan(parse_timing_options({"--lights", "4", "--engines", "columns"}), 3);
     ASSERT_EQ(plan.size(), 1u);
-    EXPECT_EQ(plan[0].runs, (std::vector<PlannedRun>{{Engine::columns, 3}}));
+    // Without --column-chunks the columns engine runs with the library's default chunk.
+    EXPECT_EQ(plan[0].runs, (std::vector<PlannedRun>{{Engine::columns, 3, raycaster::kDefaultColumnChunk}}));
 }
 
 TEST(Plan, ScenesReplaceGeneratedOnesAndPeersRideAlong) {
