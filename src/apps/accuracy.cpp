@@ -11,6 +11,9 @@
 //              obstacle whose cells touch only at corners; 2 point lights.
 //   soft       a wall with a gap and a few pillars, lit by 2 area lights
 //              (radius 2.5 and 4 pixels): the scene that calls for soft shadows.
+//   slits      solid but for 2-pixel channels running from each of 2 point lights
+//              to random points of the border: light that travels far only along
+//              narrow openings, as in the course's own large_dense.png.
 // Lights keep their 3 x 3 block open.
 //
 // Modes (visibility / shading / samples; "points" = every light's radius set to 0):
@@ -183,6 +186,38 @@ StudyScene soft(Rng& rng, int w, int h) {
     return s;
 }
 
+StudyScene slits(Rng& rng, int w, int h) {
+    StudyScene s{"slits", Image(w, h, kBlack), {}};
+    const Image floor = floor_image(w, h);
+    s.lights = {make_light(w / 3, h / 2, {255, 235, 180}, 3000), make_light(3 * w / 4, h / 3, {180, 215, 255}, 3000)};
+    for (const Light& l : s.lights) {
+        for (int i = 0; i < 4; ++i) {
+            // A 2-pixel channel (a Bresenham line with a 2 x 2 brush) from the light
+            // to a random point of the border.
+            int x0 = l.position.x, y0 = l.position.y;
+            const int side = rng.between(0, 3);
+            const int x1 = side == 0 ? 0 : side == 1 ? w - 1 : rng.between(0, w - 1);
+            const int y1 = side == 2 ? 0 : side == 3 ? h - 1 : rng.between(0, h - 1);
+            const int dx = std::abs(x1 - x0), sx = x0 < x1 ? 1 : -1;
+            const int dy = -std::abs(y1 - y0), sy = y0 < y1 ? 1 : -1;
+            int err = dx + dy;
+            for (;;) {
+                for (int by = 0; by < 2; ++by) {
+                    for (int bx = 0; bx < 2; ++bx) {
+                        if (s.image.contains(x0 + bx, y0 + by)) s.image.at(x0 + bx, y0 + by) = floor.at(x0 + bx, y0 + by);
+                    }
+                }
+                if (x0 == x1 && y0 == y1) break;
+                const int e2 = 2 * err;
+                if (e2 >= dy) err += dy, x0 += sx;
+                if (e2 <= dx) err += dx, y0 += sy;
+            }
+        }
+    }
+    open_around(s.image, s.lights);
+    return s;
+}
+
 struct Mode {
     std::string name;
     Visibility visibility;
@@ -273,6 +308,7 @@ std::vector<StudyScene> study_scenes(std::uint64_t seed, int width, int height) 
     scenes.push_back(pillars(rng, width, height));
     scenes.push_back(diagonals(rng, width, height));
     scenes.push_back(soft(rng, width, height));
+    scenes.push_back(slits(rng, width, height));
     return scenes;
 }
 

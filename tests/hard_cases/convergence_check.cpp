@@ -47,7 +47,7 @@ TEST(Metrics, ByHand) {
 
 TEST(StudyScenes, SameSeedSameScenesAndLightsOnOpenFloor) {
     const auto one = apps::study_scenes(5), two = apps::study_scenes(5), other = apps::study_scenes(6);
-    ASSERT_EQ(one.size(), 4u);
+    ASSERT_EQ(one.size(), 5u);  // rooms, pillars, diagonals, soft, slits
     bool differs = false;
     for (std::size_t i = 0; i < one.size(); ++i) {
         EXPECT_EQ(one[i].image, two[i].image) << one[i].name;
