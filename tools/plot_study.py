@@ -3,7 +3,8 @@
 usage: /usr/bin/python3 tools/plot_study.py --csv-dir DIR [--out DIR] [--no-pdf]
 
 Reads the CSVs tools/study wrote (threads, size, lights, density, cluster,
-peers, peers42, sum; any may be missing) and writes:
+peers, peers42, sum, accuracy; any may be missing, but one timing CSV is needed)
+and writes:
   time_vs_threads.png, time_vs_size.png, time_vs_lights.png, time_vs_density.png
       the three required plots (and density), each overlaying the three engines:
       median with the min-max spread of the repetitions;
@@ -11,14 +12,18 @@ peers, peers42, sum; any may be missing) and writes:
   cluster.png     spread against clustered lights (load balance);
   peers.png       the course renderer against the naive walk and libtcod;
   sum_lab.png     Task 0, the pthread array sum;
-  summary.md      the peers table and the findings, as markdown for the README;
+  accuracy.png    the accuracy study: time against error per mode, the Pareto front
+      (the drawing tools/plot_accuracy makes);
+  summary.md      the peers and accuracy tables and the findings, as markdown for the README;
   raycast_writeup.pdf  three pages: Implementation, Experimental setup, Results,
-      Analysis. Every number in its text is computed here from the CSVs.
+      Analysis, the accuracy study included (or said not to have been run when
+      accuracy.csv is absent). Every number in its text is computed here from the CSVs.
 Run it with Debian's python (/usr/bin/python3), which sees python3-matplotlib.
 """
 
 import argparse
 import os
+import re
 import sys
 import textwrap
 
@@ -176,11 +181,14 @@ def draw_speedup(ax_s, ax_e, t, cores):
 
 
 def cluster_variants(t):
-    """[(label, colour, rows selector)] of the load-balance figure: the three
-    engines, then the columns engine with each chunk size measured."""
-    out = [(LABELS[e], COLOURS[e], (lambda lay, e=e: sd.engine_rows(t, e, layout=lay))) for e in ENGINES]
-    for chunk in sd.column_chunks(t):
-        out.append((f"column-parallel, chunks of {int(chunk)}", "#66a61e",
+    """[(label, colour, rows selector)] of the load-balance figure: the sequential and
+    light engines, then the columns engine with each chunking measured."""
+    out = [(LABELS[e], COLOURS[e], (lambda lay, e=e: sd.engine_rows(t, e, layout=lay)))
+           for e in ("sequential", "lights")]
+    greens = ["#1b9e77", "#66a61e", "#a6d854", "#0b6e4f"]
+    for i, chunk in enumerate(sd.column_chunks(t)):
+        out.append((f"column-parallel, {'blocks' if chunk == 0 else f'chunks of {int(chunk)}'}",
+                    greens[i % len(greens)],
                     (lambda lay, chunk=chunk: sd.engine_rows(t, "columns", column_chunk=chunk, layout=lay))))
     return out
 
@@ -270,6 +278,69 @@ def draw_sum(ax, t):
     ax.set_title(f"Task 0: summing {int(t.rows[0]['elements']):,} integers", fontsize=9)
 
 
+ACCURACY_FLOOR = 1e-3  # an error of exactly 0 cannot sit on a log axis
+
+
+def label_points(ax, points, fontsize):
+    """Names next to points [(name, x, y)] without overlapping each other or the points: each label
+    takes the first of a few places around its point that is still free (in display space)."""
+    fig = ax.figure
+    ax.autoscale_view()
+    renderer = fig.canvas.get_renderer()
+    to_px = ax.transData.transform
+    dot = (fontsize * 4.5) ** 0.5 / 2 + 0.5  # a mode's marker radius (draw_accuracy's s), in points
+    scale = fig.dpi / 72.0  # points to pixels
+    taken = [(x - dot * scale, y - dot * scale, x + dot * scale, y + dot * scale)
+             for x, y in (to_px((px, py)) for _, px, py in points)]
+    places = [((4, 3), "left", "bottom"), ((4, -3), "left", "top"), ((-4, 3), "right", "bottom"),
+              ((-4, -3), "right", "top"), ((0, 6), "center", "bottom"), ((0, -6), "center", "top")]
+    for name, px, py in points:
+        chosen = None
+        for offset, ha, va in places:
+            label = ax.annotate(name, (px, py), textcoords="offset points", xytext=offset, fontsize=fontsize,
+                                ha=ha, va=va)
+            box = label.get_window_extent(renderer)
+            extent = (box.x0, box.y0, box.x1, box.y1)
+            axes_box = ax.get_window_extent(renderer)
+            inside = (extent[0] >= axes_box.x0 and extent[2] <= axes_box.x1 and extent[1] >= axes_box.y0
+                      and extent[3] <= axes_box.y1)
+            free = not any(extent[0] < b[2] and b[0] < extent[2] and extent[1] < b[3] and b[1] < extent[3]
+                           for b in taken)
+            if inside and free:
+                chosen = extent
+                break
+            label.remove()
+        if chosen is None:  # nowhere free: the first place anyway
+            offset, ha, va = places[0]
+            label = ax.annotate(name, (px, py), textcoords="offset points", xytext=offset, fontsize=fontsize,
+                                ha=ha, va=va)
+            box = label.get_window_extent(renderer)
+            chosen = (box.x0, box.y0, box.x1, box.y1)
+        taken.append(chosen)
+
+
+def draw_accuracy(ax, acc, fontsize=9):
+    """Time against error, one point per mode (seconds summed over the scenes, error
+    averaged over them), each scene's own point faint behind it; the Pareto front in red."""
+    for m in acc.modes:
+        ax.scatter([acc.cell(m, s, "seconds") for s in acc.scenes],
+                   [max(acc.cell(m, s), ACCURACY_FLOOR) for s in acc.scenes], s=fontsize * 1.3, alpha=0.25,
+                   color="grey", linewidths=0)
+    ax.plot([acc.seconds(m) for m in acc.front], [max(acc.error(m), ACCURACY_FLOOR) for m in acc.front], "-",
+            color="tab:red", label="Pareto front", zorder=1)
+    for m in acc.modes:
+        t, e = acc.seconds(m), max(acc.error(m), ACCURACY_FLOOR)
+        ax.scatter([t], [e], s=fontsize * 4.5, color="tab:red" if m in acc.front else "tab:blue", zorder=2)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    label_points(ax, [(m, acc.seconds(m), max(acc.error(m), ACCURACY_FLOOR)) for m in acc.modes], fontsize)
+    ax.set_xlabel("render time, s (median per scene, summed over scenes; sequential engine)" if fontsize >= 8 else
+                  "render time, s (per-scene medians summed; sequential)")
+    ax.set_ylabel("mean abs error vs ground truth (0-255)")
+    ax.set_title("What accuracy costs: time against error per mode (faint: single scenes)", fontsize=fontsize)
+    ax.grid(True, which="both", alpha=0.3)
+
+
 def finish(fig, ax, context, path, legend=True):
     if legend:
         ax.legend(fontsize=7, loc="best")
@@ -281,7 +352,7 @@ def finish(fig, ax, context, path, legend=True):
     plt.close(fig)
 
 
-def write_pngs(tables, out):
+def write_pngs(tables, out, acc=None):
     written = []
 
     def single(name, draw, table, **kw):
@@ -316,6 +387,15 @@ def write_pngs(tables, out):
         written.append(path)
     if "sum" in tables:
         single("sum_lab.png", draw_sum, tables["sum"])
+    if acc is not None:
+        fig, ax = plt.subplots(figsize=(8, 5.5))
+        draw_accuracy(ax, acc)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        path = os.path.join(out, "accuracy.png")
+        fig.savefig(path, dpi=130)
+        plt.close(fig)
+        written.append(path)
     return written
 
 
@@ -444,12 +524,12 @@ def findings(tables):
             s = {lay: seq[lay] / sd.stat(rows(lay)).median for lay in ("assignment", "cluster")}
             parts.append(f"{label} {fmt_x(s['assignment'])} spread, {fmt_x(s['cluster'])} clustered")
         A.append(f"Balance when lights cluster. At {threads} threads the speedups over sequential are: "
-                 + "; ".join(parts) + ". By default the column engine gives each thread one contiguous block "
-                 "of columns; with the lights in a group near the left edge the work per column is no longer "
-                 "even (walk lengths, radius culling and shortcuts depend on the distance to the lights), so the "
-                 "thread whose block lies far from the lights finishes early and waits. Dealing small chunks of "
-                 "columns handed out as threads free up spreads the expensive columns over every thread. The light engine splits "
-                 "lights, whose costs stay similar when they sit together.")
+                 + "; ".join(parts) + ". With one contiguous block of columns per thread (the assignment's split) "
+                 "and the lights in a group near the left edge the work per column is no longer even (walk "
+                 "lengths, radius culling and shortcuts depend on the distance to the lights), so the thread whose "
+                 "block lies far from the lights finishes early and waits; chunks of columns handed out as threads "
+                 "free up (the engine's default) spread the expensive columns over every thread. The light engine "
+                 "splits lights, whose costs stay similar when they sit together.")
     summary = peer_summary(tables)
     if summary:
         for scene, strength, stats, diff in summary:
@@ -486,6 +566,125 @@ def findings(tables):
     return f
 
 
+SCENE_NOTES = {"rooms": "1-pixel walls with doors", "pillars": "small square pillars",
+               "diagonals": "1-pixel lines at random slopes", "soft": "area lights"}
+
+
+def fmt_e(error):
+    """A mean absolute error (0-255), three significant digits."""
+    return f"{error:.3g}"
+
+
+def accuracy_findings(acc):
+    """{"setup", "results", "analysis"}: the accuracy study in sentences, every number from its CSV;
+    acc None: the study was not run."""
+    if acc is None:
+        absent = ("Accuracy: the accuracy study was not run for this folder (no accuracy.csv; tools/study runs "
+                  "it with timing --accuracy when the timing binary has it).")
+        return {"setup": absent, "results": absent, "analysis": None}
+    truth = next((m.group(1).strip() for m in (re.search(r"ground truth ([^;]*)", c) for c in acc.context) if m),
+                 "the finest mode")
+    check = re.search(r"(\d+)$", sd.TRUTH_CHECK).group(1)
+    scenes = "; ".join(f"{s}: {SCENE_NOTES[s]}" if s in SCENE_NOTES else s for s in acc.scenes)
+    samples = sorted((int(m[len("samples"):]), m) for m in acc.modes
+                     if m.startswith("samples") and m[len("samples"):].isdigit())
+    setup = (f"The accuracy study (timing --accuracy, seed {acc.seed}, medians of {acc.reps}, sequential engine) "
+             f"renders {len(acc.scenes)} generated scenes ({scenes}) in {len(acc.modes)} modes: fast, course or "
+             "exact visibility with course shading; exact with precise shading"
+             + (f", also with {', '.join(f'{n} x {n}' for n, _ in samples)} samples (samplesN)" if samples else "")
+             + "; soft, the finest sampling with area lights, which the other modes treat as points. Every channel "
+             f"of every pixel is compared with a ground truth ({truth}), itself checked against its {check} x "
+             f"{check} render.")
+    t = {m: acc.seconds(m) for m in acc.modes}
+    e = {m: acc.error(m) for m in acc.modes}
+    by_time = sorted(acc.modes, key=lambda m: t[m])
+    cheapest, dearest = by_time[0], by_time[-1]
+    best = min(acc.modes, key=lambda m: e[m])
+    text = ("Accuracy, per mode the time summed over the scenes and the mean absolute error (0-255) averaged "
+            "over them: "
+            + "; ".join(f"{m} {fmt_s(t[m])}, {fmt_e(e[m])}" for m in acc.modes) + ". "
+            f"The cheapest is {cheapest}, the most accurate {best}"
+            + (", which is also the most expensive. " if best == dearest else f"; the most expensive is {dearest}. ")
+            + f"Pareto front (no other mode both faster and more accurate): {', '.join(acc.front)}")
+    off = [m for m in acc.modes if m not in acc.front]
+    if off:
+        parts = []
+        for m in off:
+            beaten = [n for n in acc.front if t[n] <= t[m] and e[n] <= e[m]]
+            parts.append(f"{m} (beaten by {', '.join(beaten)})")
+        text += "; off it: " + ", ".join(parts)
+    text += "."
+    if "fast" in acc.modes and "course" in acc.modes:
+        cheaper = [s for s in acc.scenes if acc.cell("fast", s, "seconds") < acc.cell("course", s, "seconds")]
+        closer = [s for s in acc.scenes if acc.cell("fast", s) < acc.cell("course", s)]
+        n = len(acc.scenes)
+        text += (" Fast is " + ("cheaper" if t["fast"] < t["course"] else "dearer") + " than course "
+                 f"(course takes {t['course'] / t['fast']:.2f}x its total time; fast is cheaper on {len(cheaper)} "
+                 f"of {n} scenes) and more accurate on "
+                 + (f"all {n} scenes" if len(closer) == n else f"{len(closer)} of {n} scenes")
+                 + " (" + ", ".join(f"{s} {fmt_e(acc.cell('fast', s))} against {fmt_e(acc.cell('course', s))}"
+                                    for s in acc.scenes) + ").")
+    if acc.truth_check:
+        worst = max(acc.truth_check.values(), key=lambda r: r["mean_abs_error"])
+        text += (f" The ground truth's {check} x {check} render is within {fmt_e(worst['mean_abs_error'])} "
+                 f"(mean abs) of it on every scene, the largest on {worst['scene']}.")
+    results = text
+
+    A = []
+    if "fast" in e and "course" in e:
+        ratios = {s: acc.cell("course", s) / acc.cell("fast", s) for s in acc.scenes}
+        top = max(ratios, key=ratios.get)
+        A.append("The course model walks from the light's pixel corner, so its shadows sit half a pixel off the "
+                 "centre-to-centre line, and an obstacle in the 3x3 block around the receiver never blocks, so "
+                 "1-pixel walls leak light into the pixel behind them; fast visibility follows the centre lines and "
+                 f"only blurs edges, so course errs {ratios[top]:.1f}x as much as fast on {top}"
+                 + (f" ({SCENE_NOTES[top]})" if top in SCENE_NOTES else "")
+                 + f", {min(ratios.values()):.2f}x on {min(ratios, key=ratios.get)}, the least.")
+        if "exact" in e:
+            A.append(f"Exact visibility has neither flaw: {fmt_e(e['course'])} to {fmt_e(e['exact'])} for "
+                     f"{t['exact'] / t['course']:.1f}x the course model's time.")
+    if "exact" in e and "exact+precise" in e:
+        gains = {s: acc.cell("exact", s) - acc.cell("exact+precise", s) for s in acc.scenes}
+        change = (t["exact+precise"] / t["exact"] - 1) * 100
+        top = max(gains, key=gains.get)
+        A.append("Course shading truncates each light's share to 8 bits before adding (up to a level lost per light "
+                 "and channel, faint lights dropped); precise shading adds in fixed point and rounds once: "
+                 f"{fmt_e(e['exact'])} to {fmt_e(e['exact+precise'])} "
+                 + (f"in about the same time ({change:+.0f}%)" if abs(change) < 10 else f"for {change:+.0f}% time")
+                 + f", most on {top} "
+                 f"({fmt_e(acc.cell('exact', top))} to {fmt_e(acc.cell('exact+precise', top))}).")
+    if len(samples) >= 2:
+        names = [m for _, m in samples]
+        steps = list(zip(samples, samples[1:]))
+        tr = ", ".join(f"{t[b] / t[a]:.1f}x" for (_, a), (_, b) in steps)
+        pr = ", ".join(f"{(nb / na) ** 2:.0f}x" for (na, _), (nb, _) in steps)
+        er = ", ".join(f"{e[a] / e[b]:.1f}x" for (_, a), (_, b) in steps)
+        text = (f"N x N samples cost N^2 visibility decisions per pixel and light: from {' to '.join(names)} the "
+                f"time grew {tr} (N^2: {pr}) while the mean error fell only {er}")
+        point = [s for s in acc.scenes if "soft" in acc.modes and
+                 acc.cell("soft", s) == acc.cell(names[-1], s)]
+        area = [s for s in acc.scenes if s not in point]
+        if point and area:
+            pe = {m: sum(acc.cell(m, s) for s in point) / len(point) for m in names}
+            text += (f"; on the {len(point)} scenes where soft and {names[-1]} agree (point lights: "
+                     f"{', '.join(point)}) it fell "
+                     + ", ".join(f"{pe[a] / pe[b]:.1f}x" for (_, a), (_, b) in steps)
+                     + " (sharper shadow edges), on scene " + ", ".join(area) + " hardly ("
+                     + ", ".join(" to ".join(fmt_e(acc.cell(m, s)) for m in names) for s in area)
+                     + "): a point light, however finely sampled, casts no penumbra")
+        A.append(text + ".")
+        if "soft" in acc.modes and point and area:
+            s8 = names[-1]
+            A.append("Soft shadows only matter where lights have area: on scene "
+                     f"{', '.join(area)}, mode soft cuts the error "
+                     + ", ".join(f"from {fmt_e(acc.cell(s8, s))} to {fmt_e(acc.cell('soft', s))} for "
+                                 f"{acc.cell('soft', s, 'seconds') / acc.cell(s8, s, 'seconds'):.1f}x the time"
+                                 for s in area)
+                     + f" of {s8}; on the other scenes its error equals {s8}'s (their lights are points).")
+    analysis = "Why accuracy costs what it does. " + " ".join(A) if A else None
+    return {"setup": setup, "results": results, "analysis": analysis}
+
+
 # ---------------------------------------------------------------- the PDF
 
 IMPLEMENTATION = (
@@ -496,9 +695,15 @@ IMPLEMENTATION = (
     "obstacle pixels, no obstacle near the segment) and walks the rest with the course's float walk. Three "
     "schedulers share it: sequential (no threading code), light-parallel (pthreads, each a contiguous share of "
     "the lights lit into private buffers over their reach, merged under a pthread mutex) and column-parallel "
-    "(pthreads, each a contiguous block of columns, or chunks handed to whichever thread is free, on request; no merge). Every "
-    "engine gives the same bits; the harness checks that "
-    "every measured image equals the course-exact one.")
+    "(pthreads; by default chunks of columns handed to whichever thread is free, or on request one contiguous "
+    "block of columns per thread, the assignment's split; no merge). Every engine gives the same bits; the "
+    "harness checks that every measured image equals the course-exact one.")
+
+IMPLEMENTATION_ACCURACY = (
+    "Beyond the course model, options choose exact visibility (the open segment between the two pixel centres, "
+    "decided in integers), fast visibility (O(1) per pixel and light: visibility spread outward from the light, "
+    "interpolated in fixed point), precise shading (every light summed in fixed point, rounded once), N x N "
+    "samples per pixel, and area lights (a radius), sampled for soft shadows.")
 
 SETUP_FIXED = (
     "The harness `timing` generates seeded scenes (discs of obstacles added until the density is reached, lights "
@@ -544,6 +749,8 @@ class Page:
         return axes
 
     def close(self, footer):
+        if self.y < 0.02:  # the footer's band: something ran off the page
+            sys.stderr.write(f"plot_study: warning: a write-up page overflows (down to y = {self.y:.3f})\n")
         self.fig.text(0.07, 0.015, footer, fontsize=6.5, color="#555555")
         self.pdf.savefig(self.fig)
         plt.close(self.fig)
@@ -553,27 +760,35 @@ def style(ax, legend=True):
     if legend:
         ax.legend(fontsize=6.5, loc="best")
     ax.grid(True, alpha=0.3)
-    ax.tick_params(labelsize=7)
+    ax.tick_params(which="both", labelsize=7)
     ax.xaxis.label.set_size(7.5)
     ax.yaxis.label.set_size(7.5)
 
 
-def write_pdf(tables, path, elapsed):
+def write_pdf(tables, path, elapsed, acc=None):
     f = findings(tables)
+    fa = accuracy_findings(acc)
     any_table = next(iter(tables.values()))
     context = any_table.context
     footer = "Machine: " + sd.machine_line(context)
     with PdfPages(path) as pdf:
-        p = Page(pdf, "raycaster: performance study")
+        p = Page(pdf, "raycaster: performance and accuracy study")
         p.heading("Implementation")
-        p.para(IMPLEMENTATION)
+        p.para(IMPLEMENTATION, size=8.2, width=118)
+        p.para(IMPLEMENTATION_ACCURACY, size=8.2, width=118)
         p.heading("Experimental setup")
         p.para(f"Machine: {context.get('cpu', 'unknown')}, {context.get('cores', '?')} online cores; compiler "
                f"{context.get('compiler', '?')}, build type {context.get('build_type', '?')}; commit "
                f"{context.get('commit', 'unknown')}; measured {context.get('date', '?')}; load averages at the "
                f"start {context.get('load', 'not recorded')} (1, 5, 15 min)"
-               + (f"; the sweeps took {elapsed} s." if elapsed else "."))
-        p.para(SETUP_FIXED)
+               + (f"; the study took {elapsed} s." if elapsed else "."), size=8.2, width=118)
+        chunks = sorted({sd.default_chunk(t) for n, t in tables.items()
+                         if n not in ("cluster", "sum") and any(r["engine"] == "columns" for r in t.rows)})
+        p.para(SETUP_FIXED + (" In the sweeps the column engine split the columns into "
+                              + " or ".join(sd.chunk_text(c) for c in chunks)
+                              + "; the load-balance sweep compares chunkings." if chunks else ""),
+               size=8.2, width=118)
+        p.para(fa["setup"], size=8.2, width=118)
         for name in ("threads", "size", "lights", "density", "cluster", "peers", "peers42", "sum"):
             if name in tables:
                 t = tables[name]
@@ -582,41 +797,52 @@ def write_pdf(tables, path, elapsed):
                 command = " ".join(os.path.basename(w) if "/" in w else w
                                    for w in t.context.get("command", "").split(" "))
                 p.para(f"{name}: {len(t.rows)} measured renders, up to {reps} per run; {command}",
-                       size=7.2, width=135, bullet=True)
-        if "threads" in tables:
-            (ax,) = p.axes(min(0.30, p.y - 0.04))
-            draw_threads(ax, tables["threads"])
-            style(ax)
+                       size=6.8, width=146, bullet=True)
+        if acc is not None:
+            p.para(f"accuracy: {len(acc.cells) + len(acc.truth_check)} rows ({len(acc.modes)} modes x "
+                   f"{len(acc.scenes)} scenes + {len(acc.truth_check)} convergence checks); timing --accuracy "
+                   f"--seed {acc.seed} --reps {acc.reps} --csv accuracy.csv", size=6.8, width=146, bullet=True)
+        # The figures in reading order, two to a row: what is left of page 1 takes the first row.
+        panels = [(n, d) for n, d in (("threads", draw_threads), ("size", draw_size), ("lights", draw_lights),
+                                      ("density", draw_density), ("cluster", draw_cluster)) if n in tables]
+        if acc is not None:
+            panels.append(("accuracy", lambda ax, _: draw_accuracy(ax, acc, fontsize=6.5)))
+
+        def row(page, pair, height):
+            axes = page.axes(height, ncols=2)
+            for ax, (n, draw) in zip(axes, pair):
+                draw(ax, tables.get(n))
+                ax.set_title(textwrap.fill(ax.get_title(), 72), fontsize=7)
+                style(ax, legend=n != "accuracy")
+            for ax in axes[len(pair):]:
+                ax.set_visible(False)
+
+        if panels:
+            row(p, panels[:2], min(0.27, p.y - 0.04))
         p.close(footer)
 
         p = Page(pdf)
         p.heading("Results")
-        for line in f["results"]:
-            p.para(line, size=8.2, bullet=True, width=118)
-        grid = [(n, d) for n, d in (("size", draw_size), ("lights", draw_lights), ("density", draw_density),
-                                     ("cluster", draw_cluster)) if n in tables]
-        for i in range(0, len(grid), 2):
-            pair = grid[i:i + 2]
-            axes = p.axes(min(0.27, (p.y - 0.03) / max(1, (len(grid) - i + 1) // 2)), ncols=2)
-            for ax, (n, draw) in zip(axes, pair):
-                draw(ax, tables[n])
-                ax.set_title(ax.get_title(), fontsize=7)
-                style(ax)
+        for line in f["results"] + [fa["results"]]:
+            p.para(line, size=7.9, bullet=True, width=124)
+        rest = panels[2:]
+        for i in range(0, len(rest), 2):
+            rows_left = (len(rest) - i + 1) // 2
+            row(p, rest[i:i + 2], min(0.25, (p.y - 0.03) / rows_left))
         p.close(footer)
 
         p = Page(pdf)
         p.heading("Analysis")
-        for line in f["analysis"]:
-            p.para(line, size=8.2, width=118)
-        panels = []
+        for line in f["analysis"] + ([fa["analysis"]] if fa["analysis"] else []):
+            p.para(line, size=7.9, width=124)
         if "threads" in tables:
-            a, b = p.axes(0.2, ncols=2)
+            a, b = p.axes(min(0.19, (p.y - 0.03) / 2), ncols=2)
             draw_speedup(a, b, tables["threads"], int(tables["threads"].context.get("cores", "1")))
             style(a)
             style(b, legend=False)
         bottom = [n for n in ("peers", "sum") if n in tables]
         if bottom:
-            axes = p.axes(min(0.22, p.y - 0.03), ncols=len(bottom))
+            axes = p.axes(min(0.21, p.y - 0.03), ncols=len(bottom))
             for ax, n in zip(axes, bottom):
                 if n == "peers":
                     draw_peers(ax, tables)
@@ -629,8 +855,22 @@ def write_pdf(tables, path, elapsed):
     return path
 
 
-def write_summary(tables, path):
-    """A markdown digest for the README: the peers table and the findings, all from the CSVs."""
+def accuracy_table(acc):
+    """Markdown lines: one row per mode, time and error in total and per scene, from the accuracy CSV."""
+    lines = ["| mode | seconds (sum over scenes) | mean abs error (mean over scenes) | "
+             + " | ".join(f"{s}: seconds, error" for s in acc.scenes) + " | Pareto front |",
+             "|---" * (4 + len(acc.scenes)) + "|"]
+    for m in acc.modes:
+        cells = [m, f"{acc.seconds(m):.3g}", fmt_e(acc.error(m))]
+        cells += [f"{acc.cell(m, s, 'seconds'):.3g}, {fmt_e(acc.cell(m, s))}" for s in acc.scenes]
+        cells.append("yes" if m in acc.front else "no")
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def write_summary(tables, path, acc=None):
+    """A markdown digest for the README: the peers table, the accuracy table and the findings, all from
+    the CSVs."""
     any_table = next(iter(tables.values()))
     lines = [f"Machine: {sd.machine_line(any_table.context)}", ""]
     summary = peer_summary(tables)
@@ -661,8 +901,13 @@ def write_summary(tables, path):
                 lines.append(f"{sc.replace('.png', '')}: strength 42 renders in {ratio * 100:.1f}% of the time of "
                              "strength 1e5 (course-exact, 1 thread, medians).")
         lines.append("")
+    if acc is not None:
+        lines += [f"Accuracy study ({'; '.join(acc.context)}):", ""] + accuracy_table(acc) + [""]
     f = findings(tables)
-    lines += ["Results:", ""] + [f"- {x}" for x in f["results"]]
+    fa = accuracy_findings(acc)
+    lines += ["Results:", ""] + [f"- {x}" for x in f["results"] + [fa["results"]]]
+    if fa["analysis"]:
+        lines += ["", "Accuracy analysis:", "", fa["analysis"]]
     with open(path, "w") as out:
         out.write("\n".join(lines) + "\n")
     return path
@@ -685,11 +930,16 @@ def main():
     if not tables:
         sys.stderr.write(f"plot_study: no study CSVs (threads.csv, size.csv, ...) in {args.csv_dir}\n")
         return 1
-    for path in write_pngs(tables, out):
+    try:
+        acc = sd.load_accuracy(args.csv_dir)
+    except (OSError, ValueError) as e:
+        sys.stderr.write(f"plot_study: {e}\n")
+        return 1
+    for path in write_pngs(tables, out, acc):
         print(path)
-    print(write_summary(tables, os.path.join(out, "summary.md")))
+    print(write_summary(tables, os.path.join(out, "summary.md"), acc))
     if not args.no_pdf:
-        print(write_pdf(tables, os.path.join(out, "raycast_writeup.pdf"), args.elapsed))
+        print(write_pdf(tables, os.path.join(out, "raycast_writeup.pdf"), args.elapsed, acc))
     return 0
 
 

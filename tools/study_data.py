@@ -2,12 +2,15 @@
 
 A CSV from `timing` starts with "# key: value" context lines (cpu, cores,
 compiler, build_type, commit, date, command), then a header, then one row per
-measured run. Everything the plots and the write-up say comes from here.
+measured run. The accuracy study's CSV (`timing --accuracy`) has its own shape:
+free-form '#' lines, then one row per mode and scene (class Accuracy).
+Everything the plots and the write-up say comes from here.
 """
 
 import csv
 import math
 import os
+import re
 import statistics
 
 NUMERIC = {
@@ -86,17 +89,38 @@ def stat(rows, value="seconds"):
     return Stat([r[value] for r in rows])
 
 
-def engine_rows(table, engine, column_chunk=0.0, **conditions):
+def chunk_of(row):
+    """A row's column chunk (0: one block per thread; CSVs from before the option
+    existed have no such column and count as 0)."""
+    return row.get("column_chunk") or 0.0
+
+
+def default_chunk(table):
+    """The chunking of the columns engine in a sweep that measured one (the harness's
+    default, which follows the library's); where several were measured, the smallest."""
+    chunks = sorted({chunk_of(r) for r in table.rows if r["engine"] == "columns"})
+    return chunks[0] if chunks else 0.0
+
+
+def engine_rows(table, engine, column_chunk=None, **conditions):
     """The library's course-exact rows of one engine; for the columns engine only
-    those with the given chunking (0: one block per thread, as before the option
-    existed, so CSVs without the column count as 0)."""
+    those with the given chunking (None: the table's default_chunk)."""
     rows = table.select(renderer="course", engine=engine, **conditions)
-    return [r for r in rows if (r.get("column_chunk") or 0.0) == column_chunk]
+    if engine != "columns":
+        return rows
+    if column_chunk is None:
+        column_chunk = default_chunk(table)
+    return [r for r in rows if chunk_of(r) == column_chunk]
 
 
 def column_chunks(table):
-    """The columns engine's chunk sizes measured in a table, > 0 only."""
-    return sorted({r.get("column_chunk") or 0.0 for r in table.rows if r["engine"] == "columns"} - {0.0})
+    """The columns engine's chunk sizes measured in a table (0 included)."""
+    return sorted({chunk_of(r) for r in table.rows if r["engine"] == "columns"})
+
+
+def chunk_text(chunk):
+    """How the columns engine split the columns at this chunk size."""
+    return "one contiguous block per thread" if chunk == 0 else f"chunks of {int(chunk)} columns"
 
 
 def loglog_slope(points):
@@ -117,3 +141,89 @@ def machine_line(context):
             f"{context.get('compiler', '?')} {context.get('build_type', '?')}; "
             f"commit {context.get('commit', 'unknown')}; {context.get('date', '?')}; "
             f"load average {context.get('load', '?').split(' ')[0]} at the start")
+
+
+# ---------------------------------------------------------------- the accuracy study
+
+ACCURACY_COLUMNS = ("mode", "scene", "seconds", "mean_abs_error", "max_abs_error", "pct_pixels_off_by_more_than_2",
+                    "psnr")
+TRUTH_CHECK = "truth-check12"  # the ground truth's convergence check, not a mode
+
+
+def pareto(points):
+    """Names of the points {name: (time, error)} that no other point dominates (<= on both
+    axes, < on one), sorted by time."""
+    front = []
+    for name, (t, e) in points.items():
+        dominated = any(
+            (t2 <= t and e2 <= e) and (t2 < t or e2 < e) for n2, (t2, e2) in points.items() if n2 != name
+        )
+        if not dominated:
+            front.append(name)
+    return sorted(front, key=lambda n: points[n][0])
+
+
+class Accuracy:
+    """The CSV of `timing --accuracy`: '#' context lines, then one row per (mode, scene).
+
+    modes and scenes keep the CSV's order; cell(mode, scene, column) is one number;
+    points[mode] = (seconds summed over the scenes, mean_abs_error averaged over them);
+    front = the Pareto front of points; truth_check = the convergence rows by scene.
+    Raises ValueError when the file is not such a CSV."""
+
+    def __init__(self, path):
+        self.path = path
+        self.context = []
+        lines = []
+        with open(path, newline="") as f:
+            for line in f:
+                if line.startswith("#"):
+                    self.context.append(line[1:].strip())
+                else:
+                    lines.append(line)
+        reader = csv.DictReader(lines)
+        missing = [c for c in ("mode", "scene", "seconds", "mean_abs_error") if c not in (reader.fieldnames or [])]
+        if missing:
+            raise ValueError(f"{path}: not an accuracy CSV (missing columns {', '.join(missing)})")
+        self.cells = {}
+        self.modes, self.scenes = [], []
+        self.truth_check = {}
+        for raw in reader:
+            row = {k: (float(v) if k in ACCURACY_COLUMNS[2:] and v not in ("", None) else v) for k, v in raw.items()}
+            if row["mode"] == TRUTH_CHECK:
+                self.truth_check[row["scene"]] = row
+                continue
+            if row["mode"] not in self.modes:
+                self.modes.append(row["mode"])
+            if row["scene"] not in self.scenes:
+                self.scenes.append(row["scene"])
+            self.cells[(row["mode"], row["scene"])] = row
+        if not self.cells:
+            raise ValueError(f"{path}: no data rows")
+        for m in self.modes:
+            for s in self.scenes:
+                if (m, s) not in self.cells:
+                    raise ValueError(f"{path}: no row for mode {m} on scene {s}")
+        self.points = {m: (sum(self.cell(m, s, "seconds") for s in self.scenes),
+                           sum(self.cell(m, s, "mean_abs_error") for s in self.scenes) / len(self.scenes))
+                       for m in self.modes}
+        self.front = pareto(self.points)
+        found = re.search(r"seed (\d+)", " ".join(self.context))
+        self.seed = int(found.group(1)) if found else None
+        found = re.search(r"(\d+) reps", " ".join(self.context))
+        self.reps = int(found.group(1)) if found else None
+
+    def cell(self, mode, scene, column="mean_abs_error"):
+        return self.cells[(mode, scene)][column]
+
+    def seconds(self, mode):
+        return self.points[mode][0]
+
+    def error(self, mode):
+        return self.points[mode][1]
+
+
+def load_accuracy(directory):
+    """The accuracy study of a study folder (accuracy.csv), or None when it was not run."""
+    path = os.path.join(directory, "accuracy.csv")
+    return Accuracy(path) if os.path.exists(path) else None
