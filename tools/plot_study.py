@@ -567,12 +567,13 @@ def findings(tables):
 
 
 SCENE_NOTES = {"rooms": "1-pixel walls with doors", "pillars": "small square pillars",
-               "diagonals": "1-pixel lines at random slopes", "soft": "area lights"}
+               "diagonals": "1-pixel lines at random slopes", "soft": "area lights",
+               "slits": "solid but for 2-pixel channels from the lights"}
 
 
 def fmt_e(error):
-    """A mean absolute error (0-255), three significant digits."""
-    return f"{error:.3g}"
+    """A mean absolute error (0-255), three significant digits, trailing zeros kept (4.00, 0.390)."""
+    return f"{error:#.3g}".rstrip(".")
 
 
 def accuracy_findings(acc):
@@ -650,7 +651,7 @@ def accuracy_findings(acc):
         A.append("Course shading truncates each light's share to 8 bits before adding (up to a level lost per light "
                  "and channel, faint lights dropped); precise shading adds in fixed point and rounds once: "
                  f"{fmt_e(e['exact'])} to {fmt_e(e['exact+precise'])} "
-                 + (f"in about the same time ({change:+.0f}%)" if abs(change) < 10 else f"for {change:+.0f}% time")
+                 + (f"in about the same time ({change:+.0f}%)" if abs(change) < 5 else f"for {change:+.0f}% time")
                  + f", most on {top} "
                  f"({fmt_e(acc.cell('exact', top))} to {fmt_e(acc.cell('exact+precise', top))}).")
     if len(samples) >= 2:
@@ -861,8 +862,8 @@ def accuracy_table(acc):
              + " | ".join(f"{s}: seconds, error" for s in acc.scenes) + " | Pareto front |",
              "|---" * (4 + len(acc.scenes)) + "|"]
     for m in acc.modes:
-        cells = [m, f"{acc.seconds(m):.3g}", fmt_e(acc.error(m))]
-        cells += [f"{acc.cell(m, s, 'seconds'):.3g}, {fmt_e(acc.cell(m, s))}" for s in acc.scenes]
+        cells = [m, fmt_e(acc.seconds(m)), fmt_e(acc.error(m))]
+        cells += [f"{fmt_e(acc.cell(m, s, 'seconds'))}, {fmt_e(acc.cell(m, s))}" for s in acc.scenes]
         cells.append("yes" if m in acc.front else "no")
         lines.append("| " + " | ".join(cells) + " |")
     return lines
