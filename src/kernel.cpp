@@ -44,15 +44,30 @@ void ObstacleMap::mark_solid(const Image& scene, Box run) {
 }
 
 void ObstacleMap::mark_boundary(Box run) {
-    if (count_ == 0) return;
+    if (count_ == 0 || run.empty()) return;
+    // A solid cell is a boundary cell unless its whole 3 x 3 block is solid. Per row:
+    // column[i] says whether the three cells above, at and below x = x0 - 1 + i are
+    // all solid (cells outside the image are open), and three neighbouring columns
+    // all solid make the block solid. Byte operations the compiler vectorises.
+    const int n = run.x1 - run.x0;
+    std::vector<std::uint8_t> column(static_cast<std::size_t>(n) + 2);
     for (int y = run.y0; y < run.y1; ++y) {
-        for (int x = run.x0; x < run.x1; ++x) {
-            if (!solid_unchecked(x, y)) continue;
-            // Open when outside the image, or not solid.
-            const bool open_neighbour = !solid(x - 1, y - 1) || !solid(x, y - 1) || !solid(x + 1, y - 1) ||
-                                        !solid(x - 1, y) || !solid(x + 1, y) || !solid(x - 1, y + 1) ||
-                                        !solid(x, y + 1) || !solid(x + 1, y + 1);
-            if (open_neighbour) flags_[index(x, y)] |= kBoundary;
+        const std::uint8_t* mid = flags_.data() + index(0, y);
+        const std::uint8_t* up = y > 0 ? mid - width_ : nullptr;
+        const std::uint8_t* down = y + 1 < height_ ? mid + width_ : nullptr;
+        for (int i = 0; i < n + 2; ++i) {
+            const int x = run.x0 - 1 + i;
+            if (!up || !down || x < 0 || x >= width_) {
+                column[static_cast<std::size_t>(i)] = 0;
+                continue;
+            }
+            column[static_cast<std::size_t>(i)] = up[x] & mid[x] & down[x] & kSolid;
+        }
+        std::uint8_t* f = flags_.data() + index(run.x0, y);
+        const std::uint8_t* c = column.data();
+        for (int i = 0; i < n; ++i) {
+            const bool solid_block = (c[i] & c[i + 1] & c[i + 2]) != 0;
+            if ((f[i] & kSolid) && !solid_block) f[i] |= kBoundary;
         }
     }
 }
@@ -122,8 +137,8 @@ std::unique_ptr<LightBuffer> CourseKernel::make_buffer(Box box) const { return s
 
 Box CourseKernel::reach(const PreparedLight& light) const { return prune_ ? light.reach : obstacles_.bounds(); }
 
-void CourseKernel::merge(LightBuffer& into, const LightBuffer& from) const {
-    static_cast<CourseBuffer&>(into).add(static_cast<const CourseBuffer&>(from));
+bool CourseKernel::merge(LightBuffer& into, LightBuffer& from) const {
+    return static_cast<CourseBuffer&>(into).absorb(static_cast<CourseBuffer&>(from));
 }
 
 namespace {

@@ -1,8 +1,11 @@
 // Light-parallel: each thread takes a contiguous share of the lights, lights them
-// into private buffers covering only its lights' reach, then adds those into the
-// shared buffer under a pthread mutex. The kernel's merge is a saturating
-// addition of non-negative values, which is order-free, so the order in which
-// threads arrive does not change a bit. Shading runs after every thread is joined.
+// into private buffers covering only its lights' reach, and adds each light's
+// part into the shared buffer under a pthread mutex. The kernel's merge is a
+// saturating addition of non-negative values, which is order-free, so the order
+// in which threads arrive does not change a bit; it hands back to the private
+// buffer what is already white, which the thread's later lights then skip, as
+// the sequential engine skips what earlier lights made white. Shading runs after
+// every thread is joined, on the same number of threads, by rows.
 #include <algorithm>
 #include <chrono>
 
@@ -11,6 +14,13 @@
 #include "engines/threads.hpp"
 
 namespace raycaster::detail {
+namespace {
+
+// Shading is cheap (a table lookup per channel): below this many rows per thread
+// (at any width) starting the threads costs more than it saves.
+constexpr std::size_t kShadeRowsPerThread = 64;
+
+}  // namespace
 
 Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     using clock = std::chrono::steady_clock;
@@ -39,16 +49,44 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
                 separate += next.area();
             }
             const auto local = job.kernel.make_buffer(box);
-            for (; i < end; ++i) job.kernel.light(job.lights[i], box, *local, per_thread[t]);
-            PthreadMutex::Lock lock(mutex);
-            job.kernel.merge(*shared, *local);
+            // With other threads, each light's part is merged as soon as it is
+            // done: the merge leaves in the private buffer what the shared one has
+            // made white (by any thread's lights), which the thread's next light
+            // then skips, as the sequential engine skips what earlier lights made
+            // white. Measured on the course's large scenes (README): the extra
+            // passes over the box cost about a tenth on a scene that never
+            // saturates and save a fifth on one that does; merging less often
+            // loses most of the saving, since a merge empties the private buffer
+            // of the thread's own light. Alone, a thread sees it all in its buffer.
+            for (; i < end; ++i) {
+                job.kernel.light(job.lights[i], box, *local, per_thread[t]);
+                if (threads > 1 || i + 1 == end) {
+                    PthreadMutex::Lock lock(mutex);
+                    job.kernel.merge(*shared, *local);
+                }
+            }
         }
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);
     const auto t1 = clock::now();
 
+    // Shading starts once every light is in: the lighting threads are all joined.
+    // It is split by rows over as many threads again (each writes only its rows),
+    // unless the image is too small to repay starting them.
     Image out(job.image.x1, job.image.y1);
-    shade_reached(job, *shared, reaches(job), job.image, out);
+    const std::vector<Box> boxes = reaches(job);
+    const auto height = static_cast<std::size_t>(job.image.y1);
+    const std::size_t shaders = std::max<std::size_t>(1, std::min(threads, height / kShadeRowsPerThread));
+    const auto shade_rows = [&](std::size_t t) {
+        const Range rows = split(height, shaders, t);
+        const Box band{job.image.x0, static_cast<int>(rows.begin), job.image.x1, static_cast<int>(rows.end)};
+        shade_reached(job, *shared, boxes, band, out);
+    };
+    if (shaders > 1) {
+        run_on_threads(shaders, shade_rows);
+    } else {
+        shade_rows(0);
+    }
     const auto t2 = clock::now();
     stats.threads = static_cast<int>(threads);
     stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();

@@ -173,3 +173,41 @@ TEST(IntegerSqrt, IsTheFloorOfTheSquareRoot) {
         EXPECT_EQ(integer_sqrt(s * s - 1), s - 1);
     }
 }
+
+namespace raycaster::detail {
+namespace {
+
+// Boundary cells by their definition: solid, with an open 8-neighbour, where cells
+// outside the image are open. Both constructors, on random scenes of every density;
+// the masks-only one within its active box grown by one.
+TEST(ObstacleMapFlags, BoundaryCellsMatchTheirDefinition) {
+    std::mt19937 rng(20261212);
+    for (int trial = 0; trial < 300; ++trial) {
+        const int w = 1 + static_cast<int>(rng() % 40), h = 1 + static_cast<int>(rng() % 40);
+        const double density = (trial % 10) / 9.0;
+        Image scene(w, h, Color{200, 180, 160});
+        for (Color& c : scene.pixels()) {
+            if (std::uniform_real_distribution<double>(0, 1)(rng) < density) c = kBlack;
+        }
+        const auto open = [&](int x, int y) { return !scene.contains(x, y) || !is_obstacle(scene.at(x, y)); };
+        const int ax = static_cast<int>(rng() % static_cast<unsigned>(w)), ay = static_cast<int>(rng() % static_cast<unsigned>(h));
+        const Box active{ax, ay, ax + 1 + static_cast<int>(rng() % 12), ay + 1 + static_cast<int>(rng() % 12)};
+        const ObstacleMap full(scene), masks(scene, {active});
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                bool expected = false;
+                if (!open(x, y)) {
+                    for (int dy = -1; dy <= 1; ++dy) {
+                        for (int dx = -1; dx <= 1; ++dx) expected = expected || open(x + dx, y + dy);
+                    }
+                }
+                ASSERT_EQ(full.boundary(x, y), expected) << "trial " << trial << " at " << x << "," << y;
+                const bool near_active = x >= active.x0 - 1 && x < active.x1 + 1 && y >= active.y0 - 1 && y < active.y1 + 1;
+                if (near_active) ASSERT_EQ(masks.boundary(x, y), expected) << "trial " << trial << " at " << x << "," << y;
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace raycaster::detail
