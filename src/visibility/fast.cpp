@@ -12,18 +12,20 @@ FastPredecessors fast_predecessors(PixelLocation light, PixelLocation pixel) {
     const int sx = dx < 0 ? -1 : 1;
     const int sy = dy < 0 ? -1 : 1;
     // In the dominant axis (x, say) the line reaches the previous column at a minor
-    // offset of ady * (adx - 1) / adx: between rows `lead` and `lead + 1` from the
-    // light, `rem / adx` of the way. Both branches give the diagonal neighbour alone
-    // when adx == ady (rem == 0), so the rule is symmetric under transposition as well
-    // as mirroring.
+    // offset of ady * (adx - 1) / adx = ady - ady / adx: with 0 < ady <= adx, between
+    // rows `lead` = ady - 1 and ady from the light, `rem / adx` of the way, where
+    // rem = ady * (adx - 1) - lead * adx = adx - ady; on the axis (ady == 0) it is
+    // the row itself. No division. Both branches give the diagonal neighbour alone
+    // when adx == ady (rem == 0), so the rule is symmetric under transposition as
+    // well as mirroring.
     if (adx >= ady) {
-        const std::int64_t lead = ady * (adx - 1) / adx;
-        const std::int64_t rem = ady * (adx - 1) % adx;
+        const std::int64_t lead = ady == 0 ? 0 : ady - 1;
+        const std::int64_t rem = ady == 0 ? 0 : adx - ady;
         const int y = light.y + sy * static_cast<int>(lead);
         return {{pixel.x - sx, y}, {pixel.x - sx, rem == 0 ? y : y + sy}, rem, adx};
     }
-    const std::int64_t lead = adx * (ady - 1) / ady;
-    const std::int64_t rem = adx * (ady - 1) % ady;
+    const std::int64_t lead = adx == 0 ? 0 : adx - 1;
+    const std::int64_t rem = adx == 0 ? 0 : ady - adx;
     const int x = light.x + sx * static_cast<int>(lead);
     return {{x, pixel.y - sy}, {rem == 0 ? x : x + sx, pixel.y - sy}, rem, ady};
 }
@@ -49,9 +51,11 @@ FastVisibility::FastVisibility(const ObstacleMap& obstacles, PixelLocation light
                 return;
             }
             const FastPredecessors p = fast_predecessors(light, c);
+            const std::int64_t a = passed(p.a), b = p.weight_b == 0 ? a : passed(p.b);
+            // Equal values mix to themselves ((a * D + D / 2) / D = a): most cells,
+            // away from shadow edges, need no division.
             const std::int64_t mixed =
-                (passed(p.a) * (p.denominator - p.weight_b) + passed(p.b) * p.weight_b + p.denominator / 2) /
-                p.denominator;
+                a == b ? a : (a * (p.denominator - p.weight_b) + b * p.weight_b + p.denominator / 2) / p.denominator;
             value_[index(x, y)] = static_cast<std::uint32_t>(mixed);
         };
         for (int x = light.x; x < field_.x1; ++x) decide(x);

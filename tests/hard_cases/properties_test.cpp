@@ -4,6 +4,8 @@
 // simulates only what a scene calls for.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "hard_support.hpp"
 #include "kernel.hpp"
 #include "raycaster/render.hpp"
@@ -182,6 +184,33 @@ TEST(Fast, PredecessorsByHand) {
     EXPECT_EQ(p.a, (PixelLocation{2, 7}));
     EXPECT_EQ(p.b, (PixelLocation{2, 8}));
     EXPECT_EQ(p.weight_b * 4, p.denominator);
+}
+
+// The predecessors by their definition, with the division written out: in the
+// dominant axis the line meets the previous column (row) at a minor offset of
+// n = minor * (major - 1) / major, between rows floor(n) and floor(n) + 1, weight
+// n mod major over major. Every direction up to 70 pixels either way.
+TEST(Fast, PredecessorsMatchTheDivisionFormula) {
+    const PixelLocation l{100, 200};
+    for (int dy = -70; dy <= 70; ++dy) {
+        for (int dx = -70; dx <= 70; ++dx) {
+            if (dx == 0 && dy == 0) continue;
+            const bool x_major = std::abs(dx) >= std::abs(dy);
+            const std::int64_t major = x_major ? std::abs(dx) : std::abs(dy), minor = x_major ? std::abs(dy) : std::abs(dx);
+            const std::int64_t n = minor * (major - 1);
+            const int lead = static_cast<int>(n / major), rem = static_cast<int>(n % major);
+            const int smaj = (x_major ? dx : dy) < 0 ? -1 : 1, smin = (x_major ? dy : dx) < 0 ? -1 : 1;
+            const int back = (x_major ? l.x + dx : l.y + dy) - smaj;  // the previous column (row)
+            const int at = (x_major ? l.y : l.x) + smin * lead, next = rem == 0 ? at : at + smin;
+            const PixelLocation a = x_major ? PixelLocation{back, at} : PixelLocation{at, back};
+            const PixelLocation b = x_major ? PixelLocation{back, next} : PixelLocation{next, back};
+            const auto p = detail::fast_predecessors(l, {l.x + dx, l.y + dy});
+            ASSERT_EQ(p.a, a) << dx << "," << dy;
+            ASSERT_EQ(p.b, b) << dx << "," << dy;
+            ASSERT_EQ(p.weight_b, rem) << dx << "," << dy;
+            ASSERT_EQ(p.denominator, major) << dx << "," << dy;
+        }
+    }
 }
 
 // A wall across the whole scene stops fast visibility completely: every chain of
