@@ -86,6 +86,22 @@ void open_around(Image& img, const std::vector<Light>& lights) {
     }
 }
 
+// Calls fn(x, y) for the cells of the Bresenham line from (x0, y0) to (x1, y1), ends
+// included: 8-connected, so consecutive cells of a diagonal step touch only at a corner.
+template <class Fn>
+void for_each_line_cell(int x0, int y0, int x1, int y1, Fn&& fn) {
+    const int dx = std::abs(x1 - x0), sx = x0 < x1 ? 1 : -1;
+    const int dy = -std::abs(y1 - y0), sy = y0 < y1 ? 1 : -1;
+    int err = dx + dy;
+    for (;;) {
+        fn(x0, y0);
+        if (x0 == x1 && y0 == y1) return;
+        const int e2 = 2 * err;
+        if (e2 >= dy) err += dy, x0 += sx;
+        if (e2 <= dx) err += dx, y0 += sy;
+    }
+}
+
 Light make_light(int x, int y, Color c, double strength, double radius = 0) {
     Light l;
     l.position = {x, y};
@@ -137,21 +153,11 @@ StudyScene pillars(Rng& rng, int w, int h) {
 StudyScene diagonals(Rng& rng, int w, int h) {
     StudyScene s{"diagonals", floor_image(w, h), {}};
     for (int i = 0; i < 12; ++i) {
-        // A Bresenham line between two random points: 8-connected, so consecutive
-        // cells of a diagonal step touch only at a corner.
-        int x0 = rng.between(0, w - 1), y0 = rng.between(0, h - 1);
+        // A line between two random points.
+        const int x0 = rng.between(0, w - 1), y0 = rng.between(0, h - 1);
         const int x1 = std::clamp(x0 + rng.between(-w / 4, w / 4), 0, w - 1);
         const int y1 = std::clamp(y0 + rng.between(-h / 4, h / 4), 0, h - 1);
-        const int dx = std::abs(x1 - x0), sx = x0 < x1 ? 1 : -1;
-        const int dy = -std::abs(y1 - y0), sy = y0 < y1 ? 1 : -1;
-        int err = dx + dy;
-        for (;;) {
-            solid(s.image, x0, y0);
-            if (x0 == x1 && y0 == y1) break;
-            const int e2 = 2 * err;
-            if (e2 >= dy) err += dy, x0 += sx;
-            if (e2 <= dx) err += dx, y0 += sy;
-        }
+        for_each_line_cell(x0, y0, x1, y1, [&](int x, int y) { solid(s.image, x, y); });
     }
     s.lights = {make_light(w / 3, h / 2, {255, 230, 200}, 1600), make_light(4 * w / 5, h / 4, {190, 255, 230}, 1000)};
     open_around(s.image, s.lights);
@@ -192,26 +198,18 @@ StudyScene slits(Rng& rng, int w, int h) {
     s.lights = {make_light(w / 3, h / 2, {255, 235, 180}, 3000), make_light(3 * w / 4, h / 3, {180, 215, 255}, 3000)};
     for (const Light& l : s.lights) {
         for (int i = 0; i < 4; ++i) {
-            // A 2-pixel channel (a Bresenham line with a 2 x 2 brush) from the light
+            // A 2-pixel channel (the line drawn with a 2 x 2 brush) from the light
             // to a random point of the border.
-            int x0 = l.position.x, y0 = l.position.y;
             const int side = rng.between(0, 3);
             const int x1 = side == 0 ? 0 : side == 1 ? w - 1 : rng.between(0, w - 1);
             const int y1 = side == 2 ? 0 : side == 3 ? h - 1 : rng.between(0, h - 1);
-            const int dx = std::abs(x1 - x0), sx = x0 < x1 ? 1 : -1;
-            const int dy = -std::abs(y1 - y0), sy = y0 < y1 ? 1 : -1;
-            int err = dx + dy;
-            for (;;) {
+            for_each_line_cell(l.position.x, l.position.y, x1, y1, [&](int x, int y) {
                 for (int by = 0; by < 2; ++by) {
                     for (int bx = 0; bx < 2; ++bx) {
-                        if (s.image.contains(x0 + bx, y0 + by)) s.image.at(x0 + bx, y0 + by) = floor.at(x0 + bx, y0 + by);
+                        if (s.image.contains(x + bx, y + by)) s.image.at(x + bx, y + by) = floor.at(x + bx, y + by);
                     }
                 }
-                if (x0 == x1 && y0 == y1) break;
-                const int e2 = 2 * err;
-                if (e2 >= dy) err += dy, x0 += sx;
-                if (e2 <= dx) err += dx, y0 += sy;
-            }
+            });
         }
     }
     open_around(s.image, s.lights);
