@@ -137,8 +137,8 @@ std::unique_ptr<LightBuffer> CourseKernel::make_buffer(Box box) const { return s
 
 Box CourseKernel::reach(const PreparedLight& light) const { return prune_ ? light.reach : obstacles_.bounds(); }
 
-bool CourseKernel::merge(LightBuffer& into, LightBuffer& from) const {
-    return static_cast<CourseBuffer&>(into).absorb(static_cast<CourseBuffer&>(from));
+void CourseKernel::merge(LightBuffer& into, const LightBuffer& from) const {
+    static_cast<CourseBuffer&>(into).add(static_cast<const CourseBuffer&>(from));
 }
 
 namespace {

@@ -143,18 +143,8 @@ private:
     Box box_;
 };
 
-// Whether c is white: no further light changes it.
-constexpr bool full(Color c) { return c == kWhite; }
-
-// The channels of c at 255 (which no further addition changes); the others 0.
-constexpr Color saturated_part(Color c) {
-    constexpr auto keep = [](std::uint8_t v) { return static_cast<std::uint8_t>(v == 255 ? 255 : 0); };
-    return {keep(c.r), keep(c.g), keep(c.b)};
-}
-
 // A LightBuffer of `Cell`s; `Cell` must offer saturating_add(Cell, Cell), which
-// must be commutative and associative so that merge order never matters, and
-// saturated_part(Cell): the cell with its channels at the cap kept, the rest zero.
+// must be commutative and associative so that merge order never matters.
 template <class Cell>
 class Buffer final : public LightBuffer {
 public:
@@ -164,46 +154,26 @@ public:
     Cell& at(int x, int y) { return cells_[offset(x, y)]; }
     const Cell& at(int x, int y) const { return cells_[offset(x, y)]; }
 
-    // Adds `other` (whose box lies inside this one's) into this buffer, then leaves in
-    // `other` only what this buffer has saturated: a channel at its cap stays at the
-    // cap, every other channel is emptied. `other` may then go on accumulating, and
-    // whatever it adds later is added here again: a channel at its cap stays there
-    // (min(cap + x, cap) = cap), the emptied ones were counted once. The point is
-    // that a light accumulated into `other` afterwards skips the pixels that this
-    // buffer (another thread's lights included) has already made white. Returns
-    // whether any such pixel (every channel at its cap) is left in `other`.
-    bool absorb(Buffer& other) {
+    // Adds `other` (whose box lies inside this one's) into this buffer.
+    void add(const Buffer& other) {
         const Box b = other.box();
-        bool any_full = false;
         for (int y = b.y0; y < b.y1; ++y) {
             Cell* mine = &at(b.x0, y);
-            Cell* theirs = &other.at(b.x0, y);
+            const Cell* theirs = &other.at(b.x0, y);
             const int n = b.x1 - b.x0;
             if constexpr (std::is_same_v<Cell, Color>) {
                 // Channel by channel over the row's bytes, which the compiler vectorises.
                 static_assert(sizeof(Color) == 3 && alignof(Color) == 1);
                 auto* m = reinterpret_cast<std::uint8_t*>(mine);
-                auto* o = reinterpret_cast<std::uint8_t*>(theirs);
-                int capped = 0;
+                const auto* o = reinterpret_cast<const std::uint8_t*>(theirs);
                 for (int i = 0; i < 3 * n; ++i) {
                     const int sum = m[i] + o[i];
-                    const auto v = static_cast<std::uint8_t>(sum > 255 ? 255 : sum);
-                    m[i] = v;
-                    o[i] = v == 255 ? 255 : 0;
-                    capped += v == 255 ? 1 : 0;
+                    m[i] = static_cast<std::uint8_t>(sum > 255 ? 255 : sum);
                 }
-                if (any_full || capped < 3) continue;
-                for (int i = 0; i < n && !any_full; ++i) any_full = theirs[i] == kWhite;
             } else {
-                for (int i = 0; i < n; ++i) {
-                    const Cell sum = saturating_add(mine[i], theirs[i]);
-                    mine[i] = sum;
-                    theirs[i] = saturated_part(sum);
-                    any_full = any_full || full(theirs[i]);
-                }
+                for (int i = 0; i < n; ++i) mine[i] = saturating_add(mine[i], theirs[i]);
             }
         }
-        return any_full;
     }
 
 private:
@@ -240,11 +210,8 @@ public:
         (void)plan;
         this->light(light, region, buf, stats);
     }
-    // Adds `from` into `into` (from's box inside into's) and leaves in `from` only
-    // what `into` has saturated, so `from` can accumulate more lights that skip it
-    // (Buffer::absorb); returns whether `from` now holds any saturated pixel.
-    // Order-free: the final sum does not depend on who merges when.
-    virtual bool merge(LightBuffer& into, LightBuffer& from) const = 0;
+    // Adds `from` into `into` (from's box inside into's). Order-free.
+    virtual void merge(LightBuffer& into, const LightBuffer& from) const = 0;
     // Writes the final colour of every pixel of `region` (inside buf's box) to out.
     // A pixel with nothing accumulated must come out black: engines skip shading
     // pixels that no light reaches.
@@ -265,7 +232,7 @@ public:
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;
     void light(const PreparedLight& light, const LightSetup* plan, Box region, LightBuffer& buf,
                RenderStats& stats) const override;
-    bool merge(LightBuffer& into, LightBuffer& from) const override;
+    void merge(LightBuffer& into, const LightBuffer& from) const override;
     void shade(const LightBuffer& buf, Box region, Image& out) const override;
 
 private:

@@ -253,11 +253,12 @@ Box ModesKernel::reach(const PreparedLight& light) const {
     return p.max_d2 < 0 ? Box{} : p.reach;
 }
 
-bool ModesKernel::merge(LightBuffer& into, LightBuffer& from) const {
+void ModesKernel::merge(LightBuffer& into, const LightBuffer& from) const {
     if (options_.shading == Shading::precise) {
-        return static_cast<Buffer<FixedColor>&>(into).absorb(static_cast<Buffer<FixedColor>&>(from));
+        static_cast<Buffer<FixedColor>&>(into).add(static_cast<const Buffer<FixedColor>&>(from));
+    } else {
+        static_cast<Buffer<Color>&>(into).add(static_cast<const Buffer<Color>&>(from));
     }
-    return static_cast<Buffer<Color>&>(into).absorb(static_cast<Buffer<Color>&>(from));
 }
 
 void ModesKernel::light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const {

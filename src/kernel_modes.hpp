@@ -51,7 +51,7 @@ struct FixedColor {
     std::uint64_t r = 0, g = 0, b = 0;
 
     friend constexpr bool operator==(FixedColor, FixedColor) = default;
-    constexpr bool saturated() const { return r == kCap && g == kCap && b == kCap; }
+    bool saturated() const { return r == kCap && g == kCap && b == kCap; }
 };
 
 constexpr std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
@@ -60,11 +60,6 @@ constexpr std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
 }
 constexpr FixedColor saturating_add(FixedColor a, FixedColor b) {
     return {saturating_add(a.r, b.r), saturating_add(a.g, b.g), saturating_add(a.b, b.b)};
-}
-constexpr bool full(FixedColor c) { return c.saturated(); }
-constexpr FixedColor saturated_part(FixedColor c) {
-    constexpr auto keep = [](std::uint64_t v) { return v == FixedColor::kCap ? v : 0; };
-    return {keep(c.r), keep(c.g), keep(c.b)};
 }
 
 // One channel of precise shading: round(min(I, 255) * s / 255) for illumination I
@@ -105,7 +100,7 @@ public:
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;
     void light(const PreparedLight& light, const LightSetup* setup, Box region, LightBuffer& buf,
                RenderStats& stats) const override;
-    bool merge(LightBuffer& into, LightBuffer& from) const override;
+    void merge(LightBuffer& into, const LightBuffer& from) const override;
     void shade(const LightBuffer& buf, Box region, Image& out) const override;
 
     LightPlan light_plan(const PreparedLight& light) const;

@@ -1,11 +1,16 @@
 // Light-parallel: each thread takes a contiguous share of the lights, lights them
-// into private buffers covering only its lights' reach, and adds each light's
-// part into the shared buffer under a pthread mutex. The kernel's merge is a
-// saturating addition of non-negative values, which is order-free, so the order
-// in which threads arrive does not change a bit; it hands back to the private
-// buffer what is already white, which the thread's later lights then skip, as
-// the sequential engine skips what earlier lights made white. Shading runs after
-// every thread is joined, on the same number of threads, by rows.
+// into private buffers covering only its lights' reach, then adds those into the
+// shared buffer under a pthread mutex. The kernel's merge is a saturating
+// addition of non-negative values, which is order-free, so the order in which
+// threads arrive does not change a bit. Shading runs after every thread is
+// joined, split by rows over the same number of threads.
+//
+// What splitting the lights costs (README, "How the course model runs fast"): a
+// pixel that only the two halves together make white is no longer skipped by
+// the later lights. Merging each light as soon as it is done, and handing back
+// what the shared buffer has made white, wins some of that back on a scene that
+// saturates but costs a pass over the box per light everywhere: measured, it lost
+// on two of the course's three large scenes, so each buffer is merged once.
 #include <algorithm>
 #include <chrono>
 
@@ -49,22 +54,9 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
                 separate += next.area();
             }
             const auto local = job.kernel.make_buffer(box);
-            // With other threads, each light's part is merged as soon as it is
-            // done: the merge leaves in the private buffer what the shared one has
-            // made white (by any thread's lights), which the thread's next light
-            // then skips, as the sequential engine skips what earlier lights made
-            // white. Measured on the course's large scenes (README): the extra
-            // passes over the box cost about a tenth on a scene that never
-            // saturates and save a fifth on one that does; merging less often
-            // loses most of the saving, since a merge empties the private buffer
-            // of the thread's own light. Alone, a thread sees it all in its buffer.
-            for (; i < end; ++i) {
-                job.kernel.light(job.lights[i], box, *local, per_thread[t]);
-                if (threads > 1 || i + 1 == end) {
-                    PthreadMutex::Lock lock(mutex);
-                    job.kernel.merge(*shared, *local);
-                }
-            }
+            for (; i < end; ++i) job.kernel.light(job.lights[i], box, *local, per_thread[t]);
+            PthreadMutex::Lock lock(mutex);
+            job.kernel.merge(*shared, *local);
         }
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);
