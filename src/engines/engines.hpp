@@ -26,6 +26,14 @@ inline std::vector<Box> reaches(const RenderJob& job) {
     return boxes;
 }
 
+// The smallest box holding every light's reach: all that an accumulator needs to
+// cover (the rest of the image receives nothing and shades to black).
+inline Box reached_box(const std::vector<Box>& boxes) {
+    Box all;
+    for (const Box& b : boxes) all = all.unite(b);
+    return all;
+}
+
 // Shades the pixels of `region` that some light reaches; the rest of `out` stays
 // black, which is what zero illumination shades to.
 inline void shade_reached(const RenderJob& job, const LightBuffer& buffer, const std::vector<Box>& boxes,

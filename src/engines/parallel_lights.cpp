@@ -33,7 +33,8 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(job.max_threads), count);
 
     const auto t0 = clock::now();
-    const auto shared = job.kernel.make_buffer(job.image);
+    const std::vector<Box> boxes = reaches(job);
+    const auto shared = job.kernel.make_buffer(reached_box(boxes));
     PthreadMutex mutex;
     std::vector<RenderStats> per_thread(threads);
     run_on_threads(threads, [&](std::size_t t) {
@@ -66,7 +67,6 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     // It is split by rows over as many threads again (each writes only its rows),
     // unless the image is too small to repay starting them.
     Image out(job.image.x1, job.image.y1);
-    const std::vector<Box> boxes = reaches(job);
     const auto height = static_cast<std::size_t>(job.image.y1);
     const std::size_t shaders = std::max<std::size_t>(1, std::min(threads, height / kShadeRowsPerThread));
     const auto shade_rows = [&](std::size_t t) {

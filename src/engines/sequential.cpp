@@ -8,11 +8,12 @@ namespace raycaster::detail {
 Image run_sequential(const RenderJob& job, RenderStats& stats) {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    const auto buffer = job.kernel.make_buffer(job.image);
+    const std::vector<Box> boxes = reaches(job);
+    const auto buffer = job.kernel.make_buffer(reached_box(boxes));
     for (const PreparedLight& light : job.lights) job.kernel.light(light, job.image, *buffer, stats);
     const auto t1 = clock::now();
     Image out(job.image.x1, job.image.y1);
-    shade_reached(job, *buffer, reaches(job), job.image, out);
+    shade_reached(job, *buffer, boxes, job.image, out);
     const auto t2 = clock::now();
     stats.threads = 0;
     stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();
