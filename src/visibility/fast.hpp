@@ -11,11 +11,14 @@
 // Where it errs: interpolation blurs shadow edges a little more with every column,
 // so far from an obstacle its shadow edge can be off by a pixel or more, and the
 // shadow of a thin obstacle fades (falls below one half) far away. The accuracy
-// study measures it (`timing --accuracy`, seed 1, four 96 x 64 scenes; the README
-// has the numbers of a run): fast's mean absolute error is 3.90 (0-255, against
-// exact + precise + 16 x 16 samples), the course model's 5.95, exact visibility's
-// 2.57, and fast is the cheapest: cheaper than the course model and, there, closer
-// to the truth, because the course walk's half-pixel offset costs more than the blur.
+// study measures it (`timing --accuracy`, seed 1, five 96 x 64 scenes; the README
+// has the numbers of a run): fast's mean absolute error is 4.00 (0-255, against
+// exact + precise + 16 x 16 samples), the course model's 5.74, exact visibility's
+// 2.53, and fast is the cheapest: cheaper than the course model and, there, closer
+// to the truth, because the course walk's half-pixel offset and leaking 1-pixel
+// walls cost more than the blur. Over the course's 400 x 400 large_dense.png the
+// blur wins instead: light lost along narrow channels makes fast's error twice the
+// course model's (README, "Accuracy modes").
 //
 // Same shape as the other strategies: built once per (light, box), then asked
 // `visible(pixel, counts)`. The field covers the bounding box of the light and the
