@@ -154,9 +154,10 @@ public:
     Cell& at(int x, int y) { return cells_[offset(x, y)]; }
     const Cell& at(int x, int y) const { return cells_[offset(x, y)]; }
 
-    // Adds `other` (whose box lies inside this one's) into this buffer.
+    // Adds `other` into this buffer over the overlap of the two boxes.
     void add(const Buffer& other) {
-        const Box b = other.box();
+        const Box b = box().intersect(other.box());
+        if (b.empty()) return;
         for (int y = b.y0; y < b.y1; ++y) {
             Cell* mine = &at(b.x0, y);
             const Cell* theirs = &other.at(b.x0, y);
@@ -246,8 +247,9 @@ private:
 
 // The loop every kernel runs over a light's box: visits each pixel the light could
 // still change, counting the others into `stats` (pairs_considered, obstacle_pixels,
-// culled_by_radius, saturated). A pixel is skipped when it is solid, when d^2
-// exceeds max_d2 (pass INT64_MAX for no cull), or, with skip_saturated, when
+// culled_by_radius, saturated). A pixel is skipped when d^2 exceeds max_d2 (pass
+// INT64_MAX for no cull; counted as culled, solid or not, since the cull is found
+// a row at a time), when it is solid, or, with skip_saturated, when
 // is_saturated(its cell) holds. Calls visit(x, y, d2, cell) for the rest.
 template <class Cell, class IsSaturated, class Visit>
 void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box, PixelLocation from,
@@ -277,13 +279,13 @@ void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box,
         }
         culled += static_cast<std::uint64_t>(width - (x1 - x0));
         const std::uint8_t* flags = obstacles.row(y);
-        Cell* cells = &acc.at(x0, y) - x0;
+        Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)
         for (int x = x0; x < x1; ++x) {
             if (ObstacleMap::is_solid_flag(flags[x])) {
                 ++solid;
                 continue;
             }
-            Cell& cell = cells[x];
+            Cell& cell = cells[x - x0];
             if (skip_saturated && is_saturated(cell)) {
                 ++saturated;
                 continue;

@@ -527,9 +527,10 @@ def findings(tables):
                  + "; ".join(parts) + ". With one contiguous block of columns per thread (the assignment's split) "
                  "and the lights in a group near the left edge the work per column is no longer even (walk "
                  "lengths, radius culling and shortcuts depend on the distance to the lights), so the thread whose "
-                 "block lies far from the lights finishes early and waits; chunks of columns handed out as threads "
-                 "free up (the engine's default) spread the expensive columns over every thread. The light engine "
-                 "splits lights, whose costs stay similar when they sit together.")
+                 "block lies far from the lights can finish early and wait; chunks of columns handed out as threads "
+                 "free up spread the expensive columns over every thread, but each chunk repeats per-light work "
+                 "(the speedups above say which wins on this machine; the engine's default is blocks). The light "
+                 "engine splits lights, whose costs stay similar when they sit together.")
     summary = peer_summary(tables)
     if summary:
         for scene, strength, stats, diff in summary:
@@ -696,8 +697,8 @@ IMPLEMENTATION = (
     "obstacle pixels, no obstacle near the segment) and walks the rest with the course's float walk. Three "
     "schedulers share it: sequential (no threading code), light-parallel (pthreads, each a contiguous share of "
     "the lights lit into private buffers over their reach, merged under a pthread mutex) and column-parallel "
-    "(pthreads; by default chunks of columns handed to whichever thread is free, or on request one contiguous "
-    "block of columns per thread, the assignment's split; no merge). Every engine gives the same bits; the "
+    "(pthreads; by default one contiguous block of columns per thread, the assignment's split, or on request "
+    "chunks of columns handed to whichever thread is free; no merge). Every engine gives the same bits; the "
     "harness checks that every measured image equals the course-exact one.")
 
 IMPLEMENTATION_ACCURACY = (

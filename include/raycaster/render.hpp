@@ -15,7 +15,7 @@ namespace raycaster {
 enum class Engine {
     sequential,  // one thread, no threading code at all
     lights,      // pthreads, each a contiguous share of the lights, merged under a mutex
-    columns,     // pthreads, each a contiguous block of columns
+    columns,     // pthreads, each a contiguous block of columns (or chunks: column_chunk)
 };
 
 // "sequential", "lights" or "columns". Throws std::invalid_argument otherwise.
@@ -40,18 +40,19 @@ Shading parse_shading(std::string_view name);        // throws std::invalid_argu
 std::string_view visibility_name(Visibility v);
 std::string_view shading_name(Shading s);
 
-// The columns engine's default chunk: 64 columns, handed to whichever thread is
-// free. Measured against one block per thread (README, "Engines"): as fast on equal
-// cores, faster where cores or regions are uneven.
-inline constexpr int kDefaultColumnChunk = 64;
+// The columns engine's default: one contiguous block per thread (the assignment's).
+// Measured against chunks of 8, 16 and 64 columns handed to whichever thread is
+// free, on the course's 400 x 400 scenes and generated 256 x 256 ones with spread
+// and clustered lights (README, "How the course model runs fast"): blocks were as
+// fast or faster everywhere (chunks of 64: 0-3% slower; of 16: about 10%).
+inline constexpr int kDefaultColumnChunk = 0;
 
 struct RenderOptions {
     Engine engine = Engine::sequential;  // which scheduler runs the kernel
     int max_threads = 1;                 // upper bound on threads for the parallel engines; >= 1
-    int column_chunk = kDefaultColumnChunk;  // columns engine: N > 0 hands out chunks of N
-                           // columns to whichever thread is free, which balances uneven work
-                           // and uneven cores; 0 gives each thread one contiguous block (the
-                           // assignment's, and raycast_parallel_columns')
+    int column_chunk = kDefaultColumnChunk;  // columns engine: 0 gives each thread one
+                           // contiguous block (the assignment's); N > 0 hands out chunks of N
+                           // columns to whichever thread is free, for uneven work or cores
     bool prune = true;  // exact shortcuts (radius cull, obstacle-free boxes, saturation);
                         // false walks every (pixel, light) pair: the reference path
     Visibility visibility = Visibility::course;  // which visibility rule decides shadows
@@ -67,8 +68,9 @@ struct RenderOptions {
 // What a render did, summed over all threads. Counts are of (pixel, light) pairs.
 struct RenderStats {
     std::uint64_t pairs_considered = 0;  // pairs inside the image and some light's region
-    std::uint64_t obstacle_pixels = 0;   // pairs skipped because the pixel is solid
-    std::uint64_t culled_by_radius = 0;  // pairs whose contribution truncates to 0
+    std::uint64_t obstacle_pixels = 0;   // pairs skipped because the pixel is solid (within the cull)
+    std::uint64_t culled_by_radius = 0;  // pairs whose contribution truncates to 0 (solid or not:
+                                         // the cull is applied first, a row at a time)
     std::uint64_t saturated = 0;         // pairs skipped because the pixel was already white
     std::uint64_t adjacent = 0;          // pairs lit because P is within one pixel of L
     std::uint64_t clear_boxes = 0;       // pairs lit because no obstacle lies between light and region
@@ -77,7 +79,8 @@ struct RenderStats {
     std::uint64_t steps = 0;             // steps taken by those walks
     std::uint64_t shadowed = 0;          // pairs found in shadow (by map or walk)
     std::uint64_t map_cells = 0;         // obstacle cells entered into shadow maps
-    int threads = 0;                     // threads the engine started (0 for sequential)
+    int threads = 0;                     // threads the engine started to light (0 for sequential;
+                                         // the light engine's shading threads are not counted)
     double prepare_seconds = 0;          // building the obstacle tables
     double light_seconds = 0;            // accumulating light (including any merge)
     double shade_seconds = 0;            // the final shading pass

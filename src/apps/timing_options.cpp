@@ -120,7 +120,7 @@ std::string timing_usage() {
            "  --engines E,...        sequential, lights, columns (default all three)\n"
            "  --layouts L,...        assignment (default) and/or cluster (8 lights near the left edge)\n"
            "  --column-chunks N,...  columns engine: 0 = one block per thread, N = chunks of N columns\n"
-           "                         handed to whichever thread is free (default: the library's, 64)\n"
+           "                         handed to whichever thread is free (default 0, the library's)\n"
            "  --strength S,...       light strength, the divisor in exp(-d^2/S) (default 1e5)\n"
            "  --scene FILE.png       measure this scene instead of generated ones (repeatable)\n"
            "  --peer P,...           also measure naive (prune off) and/or libtcod (FOV_SHADOW)\n"

@@ -15,7 +15,10 @@ namespace raycaster::detail {
 Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     using clock = std::chrono::steady_clock;
     const auto width = static_cast<std::size_t>(job.image.x1);
-    const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(job.max_threads), width);
+    const std::size_t chunk = static_cast<std::size_t>(job.column_chunk);
+    // Never more threads than there are blocks or chunks to hand out.
+    const std::size_t pieces = chunk > 0 ? (width + chunk - 1) / chunk : width;
+    const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(job.max_threads), pieces);
 
     const auto t0 = clock::now();
     Image out(job.image.x1, job.image.y1);
@@ -34,7 +37,6 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
         std::unique_ptr<const LightSetup> setup;
     };
     const std::size_t count = job.lights.size();
-    const std::size_t chunk = static_cast<std::size_t>(job.column_chunk);
     std::vector<Shared> setups(count);
     for (std::size_t i = 0; i < count; ++i) {
         const Box b = boxes[i].intersect(job.image);

@@ -232,6 +232,17 @@ TEST(CliUsage, ColumnChunkIsZeroOrAPositiveInteger) {
         if (first.empty()) first = bytes;
         EXPECT_EQ(bytes, first);
     }
+    // The value reaches the engine: on the 12-pixel-wide fixture, chunks of 5 columns
+    // make 3 pieces, so at most 3 of 16 threads start; blocks use one per column.
+    const auto threads_with = [&](const char* chunk) {
+        const Result r = run_cli({f.scene, "--lights", f.lights, "-o", f.out, "--engine", "columns", "--threads", "16",
+                                  "--column-chunk", chunk, "--stats"},
+                                 f.dir);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return r.err;
+    };
+    EXPECT_TRUE(contains(threads_with("5"), "threads            3\n"));
+    EXPECT_TRUE(contains(threads_with("0"), "threads            12\n"));
 }
 
 TEST(CliUsage, MaxPixelsMustBeAPositiveInteger) {

@@ -198,8 +198,9 @@ TEST(Plan, SequentialIgnoresThreadCounts) {
 TEST(Plan, UnspecifiedThreadsUseTheCores) {
     const std::vector<PlannedConfig> plan = make_plan(parse_timing_options({"--lights", "4", "--engines", "columns"}), 3);
     ASSERT_EQ(plan.size(), 1u);
-    // Without --column-chunks the columns engine runs with the library's default chunk.
+    // Without --column-chunks the columns engine runs with the library's default (blocks).
     EXPECT_EQ(plan[0].runs, (std::vector<PlannedRun>{{Engine::columns, 3, raycaster::kDefaultColumnChunk}}));
+    EXPECT_EQ(raycaster::kDefaultColumnChunk, 0);
 }
 
 TEST(Plan, ScenesReplaceGeneratedOnesAndPeersRideAlong) {
