@@ -47,27 +47,27 @@ void ObstacleMap::mark_boundary(Box run) {
     if (count_ == 0 || run.empty()) return;
     // A solid cell is a boundary cell unless its whole 3 x 3 block is solid. Per row:
     // column[i] says whether the three cells above, at and below x = x0 - 1 + i are
-    // all solid (cells outside the image are open), and three neighbouring columns
-    // all solid make the block solid. Byte operations the compiler vectorises.
+    // all solid (cells outside the image are open, so 0), and three neighbouring
+    // columns all solid make the block solid. The inner loops are branch-free byte
+    // operations, which GCC vectorises at -O3.
+    static_assert(kBoundary == kSolid << 1);
     const int n = run.x1 - run.x0;
     std::vector<std::uint8_t> column(static_cast<std::size_t>(n) + 2);
+    const int inside0 = std::max(run.x0 - 1, 0), inside1 = std::min(run.x1 + 1, width_);
     for (int y = run.y0; y < run.y1; ++y) {
+        std::fill(column.begin(), column.end(), std::uint8_t{0});
         const std::uint8_t* mid = flags_.data() + index(0, y);
-        const std::uint8_t* up = y > 0 ? mid - width_ : nullptr;
-        const std::uint8_t* down = y + 1 < height_ ? mid + width_ : nullptr;
-        for (int i = 0; i < n + 2; ++i) {
-            const int x = run.x0 - 1 + i;
-            if (!up || !down || x < 0 || x >= width_) {
-                column[static_cast<std::size_t>(i)] = 0;
-                continue;
-            }
-            column[static_cast<std::size_t>(i)] = up[x] & mid[x] & down[x] & kSolid;
+        if (y > 0 && y + 1 < height_) {
+            const std::uint8_t* up = mid - width_;
+            const std::uint8_t* down = mid + width_;
+            std::uint8_t* c = column.data() + (inside0 - (run.x0 - 1));  // c[k]: column inside0 + k
+            for (int x = inside0; x < inside1; ++x) c[x - inside0] = up[x] & mid[x] & down[x] & kSolid;
         }
         std::uint8_t* f = flags_.data() + index(run.x0, y);
         const std::uint8_t* c = column.data();
         for (int i = 0; i < n; ++i) {
-            const bool solid_block = (c[i] & c[i + 1] & c[i + 2]) != 0;
-            if ((f[i] & kSolid) && !solid_block) f[i] |= kBoundary;
+            const auto open_near = static_cast<std::uint8_t>(~(c[i] & c[i + 1] & c[i + 2]));
+            f[i] = static_cast<std::uint8_t>(f[i] | ((f[i] & open_near & kSolid) << 1));
         }
     }
 }

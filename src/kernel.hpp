@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
-#include <type_traits>
 #include <vector>
 
 #include "raycaster/image.hpp"
@@ -162,18 +161,7 @@ public:
             Cell* mine = &at(b.x0, y);
             const Cell* theirs = &other.at(b.x0, y);
             const int n = b.x1 - b.x0;
-            if constexpr (std::is_same_v<Cell, Color>) {
-                // Channel by channel over the row's bytes, which the compiler vectorises.
-                static_assert(sizeof(Color) == 3 && alignof(Color) == 1);
-                auto* m = reinterpret_cast<std::uint8_t*>(mine);
-                const auto* o = reinterpret_cast<const std::uint8_t*>(theirs);
-                for (int i = 0; i < 3 * n; ++i) {
-                    const int sum = m[i] + o[i];
-                    m[i] = static_cast<std::uint8_t>(sum > 255 ? 255 : sum);
-                }
-            } else {
-                for (int i = 0; i < n; ++i) mine[i] = saturating_add(mine[i], theirs[i]);
-            }
+            for (int i = 0; i < n; ++i) mine[i] = saturating_add(mine[i], theirs[i]);
         }
     }
 
@@ -211,7 +199,7 @@ public:
         (void)plan;
         this->light(light, region, buf, stats);
     }
-    // Adds `from` into `into` (from's box inside into's). Order-free.
+    // Adds `from` into `into` over their overlap. Order-free.
     virtual void merge(LightBuffer& into, const LightBuffer& from) const = 0;
     // Writes the final colour of every pixel of `region` (inside buf's box) to out.
     // A pixel with nothing accumulated must come out black: engines skip shading
@@ -273,11 +261,8 @@ void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box,
         const std::int64_t reach = left >= kNoCull ? kNoCull : integer_sqrt(left);
         const int x0 = static_cast<int>(std::max<std::int64_t>(box.x0, from.x - reach));
         const int x1 = static_cast<int>(std::min<std::int64_t>(box.x1, from.x + reach + 1));
-        if (x0 >= x1) {
-            culled += static_cast<std::uint64_t>(width);
-            continue;
-        }
-        culled += static_cast<std::uint64_t>(width - (x1 - x0));
+        culled += static_cast<std::uint64_t>(width - std::max(0, x1 - x0));
+        if (x0 >= x1) continue;
         const std::uint8_t* flags = obstacles.row(y);
         Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)
         for (int x = x0; x < x1; ++x) {

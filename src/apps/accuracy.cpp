@@ -102,15 +102,6 @@ void for_each_line_cell(int x0, int y0, int x1, int y1, Fn&& fn) {
     }
 }
 
-Light make_light(int x, int y, Color c, double strength, double radius = 0) {
-    Light l;
-    l.position = {x, y};
-    l.color = c;
-    l.strength = strength;
-    l.radius = radius;
-    return l;
-}
-
 StudyScene rooms(Rng& rng, int w, int h) {
     StudyScene s{"rooms", floor_image(w, h), {}};
     const int xs[2] = {w / 3, 2 * w / 3};
@@ -127,9 +118,9 @@ StudyScene rooms(Rng& rng, int w, int h) {
         const int x0 = room * w / 3 + rng.between(2, w / 3 - 5);
         for (int x = x0; x < x0 + 3; ++x) s.image.at(x, y_mid) = Color{200, 215, 235};
     }
-    s.lights = {make_light(w / 6, h / 4, {255, 220, 160}, 900),
-                make_light(w / 2 + rng.between(-4, 4), 3 * h / 4, {160, 200, 255}, 1200),
-                make_light(5 * w / 6, h / 4 + rng.between(-3, 3), {200, 255, 180}, 700)};
+    s.lights = {Light{{255, 220, 160}, 900, {w / 6, h / 4}},
+                Light{{160, 200, 255}, 1200, {w / 2 + rng.between(-4, 4), 3 * h / 4}},
+                Light{{200, 255, 180}, 700, {5 * w / 6, h / 4 + rng.between(-3, 3)}}};
     open_around(s.image, s.lights);
     return s;
 }
@@ -144,8 +135,8 @@ StudyScene pillars(Rng& rng, int w, int h) {
             for (int x = x0; x < x0 + size; ++x) solid(s.image, x, y);
         }
     }
-    s.lights = {make_light(w / 4, h / 3, {255, 240, 200}, 1500),
-                make_light(3 * w / 4, 2 * h / 3, {180, 200, 255}, 1500)};
+    s.lights = {Light{{255, 240, 200}, 1500, {w / 4, h / 3}},
+                Light{{180, 200, 255}, 1500, {3 * w / 4, 2 * h / 3}}};
     open_around(s.image, s.lights);
     return s;
 }
@@ -159,7 +150,7 @@ StudyScene diagonals(Rng& rng, int w, int h) {
         const int y1 = std::clamp(y0 + rng.between(-h / 4, h / 4), 0, h - 1);
         for_each_line_cell(x0, y0, x1, y1, [&](int x, int y) { solid(s.image, x, y); });
     }
-    s.lights = {make_light(w / 3, h / 2, {255, 230, 200}, 1600), make_light(4 * w / 5, h / 4, {190, 255, 230}, 1000)};
+    s.lights = {Light{{255, 230, 200}, 1600, {w / 3, h / 2}}, Light{{190, 255, 230}, 1000, {4 * w / 5, h / 4}}};
     open_around(s.image, s.lights);
     return s;
 }
@@ -177,8 +168,8 @@ StudyScene soft(Rng& rng, int w, int h) {
             for (int x = x0; x < x0 + 2; ++x) solid(s.image, x, y);
         }
     }
-    s.lights = {make_light(w / 5, h / 3, {255, 230, 190}, 2500, 2.5),
-                make_light(4 * w / 5, 2 * h / 3, {190, 210, 255}, 2000, 4.0)};
+    s.lights = {Light{{255, 230, 190}, 2500, {w / 5, h / 3}, 2.5},
+                Light{{190, 210, 255}, 2000, {4 * w / 5, 2 * h / 3}, 4.0}};
     // An area light's disk stays open, so its samples start in the open.
     const Image floor = floor_image(w, h);
     for (const Light& l : s.lights) {
@@ -195,7 +186,7 @@ StudyScene soft(Rng& rng, int w, int h) {
 StudyScene slits(Rng& rng, int w, int h) {
     StudyScene s{"slits", Image(w, h, kBlack), {}};
     const Image floor = floor_image(w, h);
-    s.lights = {make_light(w / 3, h / 2, {255, 235, 180}, 3000), make_light(3 * w / 4, h / 3, {180, 215, 255}, 3000)};
+    s.lights = {Light{{255, 235, 180}, 3000, {w / 3, h / 2}}, Light{{180, 215, 255}, 3000, {3 * w / 4, h / 3}}};
     for (const Light& l : s.lights) {
         for (int i = 0; i < 4; ++i) {
             // A 2-pixel channel (the line drawn with a 2 x 2 brush) from the light
