@@ -46,6 +46,7 @@ set(RAYCASTER_WARNINGS
 set(RAYCASTER_FP -ffp-contract=off)
 
 add_library(raycaster STATIC
+  src/falloff_steps.cpp
   src/kernel.cpp
   src/light.cpp
   src/png.cpp

@@ -8,6 +8,7 @@
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
 #include "engines/spans.hpp"
+#include "falloff_steps.hpp"
 #include "visibility/course_map.hpp"
 
 namespace raycaster::detail {
@@ -144,11 +145,17 @@ void CourseKernel::merge(LightBuffer& into, const LightBuffer& from) const {
 namespace {
 
 // With pruning, a light whose rays to its receivers meet no obstacle lights every
-// open pixel; otherwise a shadow map decides most pixels without walking.
+// open pixel; otherwise a shadow map decides most pixels without walking. A light
+// over many pixels also reads its contribution from steps instead of exp().
 struct CourseSetup final : LightSetup {
     bool clear = false;
     std::optional<CourseShadowMap> map;
+    std::optional<FalloffSteps> steps;
 };
+
+// Building the steps costs about four exp() per level (measured: 10 us for a
+// white light, 255 levels): with fewer receivers than that, exp() per pixel is cheaper.
+constexpr std::int64_t kStepsReceiversPerLevel = 4;
 
 }  // namespace
 
@@ -162,6 +169,10 @@ std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& pr
     if (!plan->clear) {
         plan->map.emplace(obstacles_, from, receivers);
         stats.map_cells += plan->map->cells();
+    }
+    if (prepared.light.strength <= FalloffSteps::kMaxStrength &&
+        receivers.area() >= kStepsReceiversPerLevel * FalloffSteps::levels(prepared.light.color)) {
+        plan->steps.emplace(prepared.light.color, prepared.light.strength, prepared.max_d2);
     }
     return plan;
 }
@@ -194,30 +205,39 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
 
     const std::int64_t max_d2 = prune_ ? prepared.max_d2 : std::numeric_limits<std::int64_t>::max();
     const auto white = [](Color c) { return c == kWhite; };
-    for_each_receiver(obstacles_, acc, box, from, max_d2, prune_, white, stats,
-                      [&](int x, int y, std::int64_t d2, Color& sum) {
-        const PixelLocation to{x, y};
-        bool lit;
-        if (to.adjacent_to(from)) {
-            ++stats.adjacent;
-            lit = true;
-        } else if (clear) {
-            ++stats.clear_boxes;
-            lit = true;
-        } else {
-            const Verdict verdict = map ? map->decide(to) : Verdict::unknown;
-            if (verdict == Verdict::unknown) {
-                ++stats.walks;
-                lit = course_visible(from, to, solid, &steps);
+    // One loop, instantiated for each way of finding rule 2's contribution at d^2.
+    const auto light_receivers = [&](auto&& contribution_at) {
+        for_each_receiver(obstacles_, acc, box, from, max_d2, prune_, white, stats,
+                          [&](int x, int y, std::int64_t d2, Color& sum) {
+            const PixelLocation to{x, y};
+            bool lit;
+            if (to.adjacent_to(from)) {
+                ++stats.adjacent;
+                lit = true;
+            } else if (clear) {
+                ++stats.clear_boxes;
+                lit = true;
             } else {
-                ++stats.map_decided;
-                lit = verdict == Verdict::lit;
+                const Verdict verdict = map ? map->decide(to) : Verdict::unknown;
+                if (verdict == Verdict::unknown) {
+                    ++stats.walks;
+                    lit = course_visible(from, to, solid, &steps);
+                } else {
+                    ++stats.map_decided;
+                    lit = verdict == Verdict::lit;
+                }
+                if (!lit) ++stats.shadowed;
             }
-            if (!lit) ++stats.shadowed;
-        }
-        if (!lit) return;
-        sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
-    });
+            if (!lit) return;
+            sum = saturating_add(sum, contribution_at(d2));
+        });
+    };
+    if (plan && plan->steps) {
+        FalloffSteps::Cursor cursor(*plan->steps);
+        light_receivers([&](std::int64_t d2) { return cursor.at(d2); });
+    } else {
+        light_receivers([&](std::int64_t d2) { return contribution(light.color, falloff(d2, light.strength)); });
+    }
     stats.steps = steps;
     add_counts(totals, stats);
 }

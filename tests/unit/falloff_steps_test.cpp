@@ -1,0 +1,105 @@
+// FalloffSteps against rule 2 itself (contribution(color, falloff(d2, strength))),
+// at every d^2 for the course's strengths and at the d^2 where levels change for
+// thousands of random lights.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "falloff_steps.hpp"
+#include "raycaster/color.hpp"
+
+namespace raycaster::detail {
+namespace {
+
+Color rule(Color color, double strength, std::int64_t d2) { return contribution(color, falloff(d2, strength)); }
+
+// The last d^2 at which the brightest channel still gives 1, by bisection on the
+// rule (the contribution is 0 in every channel beyond it).
+std::int64_t last_lit(Color color, double strength, std::int64_t cap) {
+    const std::uint8_t brightest = std::max({color.r, color.g, color.b});
+    if (brightest == 0) return -1;
+    const auto lit = [&](std::int64_t d2) { return scale_channel(brightest, falloff(d2, strength)) >= 1; };
+    if (lit(cap)) return cap;
+    std::int64_t lo = 0, hi = cap;
+    while (hi - lo > 1) {
+        const std::int64_t mid = lo + (hi - lo) / 2;
+        (lit(mid) ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+TEST(FalloffSteps, MatchTheRuleAtEveryDistanceForTheCourseStrengths) {
+    for (const double strength : {1e5, 42.0, 1.0, 0.3, 2500.0}) {
+        for (const Color color : {kWhite, Color{255, 0, 0}, Color{190, 227, 130}, Color{1, 1, 1}, Color{0, 7, 200}}) {
+            const std::int64_t max_d2 = last_lit(color, strength, std::int64_t{1} << 40);
+            ASSERT_GE(max_d2, 0);
+            const FalloffSteps steps(color, strength, max_d2);
+            FalloffSteps::Cursor up(steps), down(steps);
+            for (std::int64_t d2 = 0; d2 <= max_d2 + 50; ++d2) {
+                const Color want = rule(color, strength, d2);
+                const Color got = up.at(d2);
+                ASSERT_EQ(got, want) << "strength " << strength << " d2 " << d2;
+                ASSERT_EQ(down.at(max_d2 + 50 - d2), rule(color, strength, max_d2 + 50 - d2));
+            }
+            EXPECT_EQ(rule(color, strength, max_d2 + 1), kBlack);
+        }
+    }
+}
+
+TEST(FalloffSteps, StepCountIsTheDistinctLevels) {
+    // A white light drops through 255 levels to black: 255 steps and the black one.
+    EXPECT_EQ(FalloffSteps(kWhite, 1e5, last_lit(kWhite, 1e5, std::int64_t{1} << 40)).size(), 256u);
+    EXPECT_EQ(FalloffSteps::levels(kWhite), 255);
+    EXPECT_EQ(FalloffSteps::levels(Color{10, 20, 10}), 30);
+    EXPECT_EQ(FalloffSteps::levels(kBlack), 0);
+    // Nothing lit: only the black step.
+    const FalloffSteps none(kBlack, 1e5, -1);
+    EXPECT_EQ(none.size(), 1u);
+    EXPECT_EQ(FalloffSteps::Cursor(none).at(0), kBlack);
+}
+
+TEST(FalloffSteps, MatchTheRuleWhereLevelsChangeForRandomLights) {
+    std::mt19937_64 rng(20261212);
+    std::uniform_int_distribution<int> channel(0, 255);
+    std::uniform_real_distribution<double> log10_strength(-2.0, 12.0);
+    std::uniform_int_distribution<std::int64_t> side(1, 8192);
+    int checked = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        const Color color{static_cast<std::uint8_t>(channel(rng)), static_cast<std::uint8_t>(channel(rng)),
+                          static_cast<std::uint8_t>(channel(rng))};
+        const double strength = std::pow(10.0, log10_strength(rng));
+        if (strength > FalloffSteps::kMaxStrength) continue;
+        // As prepare_light does, the search stops at the image's farthest pixel.
+        const std::int64_t w = side(rng), h = side(rng);
+        const std::int64_t max_d2 = last_lit(color, strength, w * w + h * h);
+        if (max_d2 < 0) continue;
+        const FalloffSteps steps(color, strength, max_d2);
+        FalloffSteps::Cursor cursor(steps);
+        // Where a channel of value c reaches level v: c * exp(-d2 / strength) = v.
+        std::vector<std::int64_t> probes;
+        for (const std::uint8_t c : {color.r, color.g, color.b}) {
+            for (int v = 1; v <= c; ++v) {
+                const double at = strength * std::log(static_cast<double>(c) / v);
+                for (std::int64_t k = -2; k <= 2; ++k) probes.push_back(static_cast<std::int64_t>(at) + k);
+            }
+        }
+        std::uniform_int_distribution<std::int64_t> anywhere(0, max_d2);
+        for (int i = 0; i < 100; ++i) probes.push_back(anywhere(rng));
+        std::shuffle(probes.begin(), probes.end(), rng);  // the cursor takes any order
+        for (const std::int64_t d2 : probes) {
+            if (d2 < 0 || d2 > max_d2) continue;
+            ASSERT_EQ(cursor.at(d2), rule(color, strength, d2))
+                << "colour " << int{color.r} << "," << int{color.g} << "," << int{color.b} << " strength "
+                << strength << " d2 " << d2;
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 1'000'000);
+}
+
+}  // namespace
+}  // namespace raycaster::detail
