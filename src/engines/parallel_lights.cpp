@@ -1,18 +1,21 @@
-// Light-parallel: each thread takes a contiguous share of the lights, lights them
-// into private buffers covering only its lights' reach, then adds those into the
-// shared buffer under a pthread mutex. The kernel's merge is a saturating
-// addition of non-negative values, which is order-free, so the order in which
-// threads arrive does not change a bit. Shading runs after every thread is
-// joined, split by rows over the same number of threads.
+// Light-parallel: each thread takes a contiguous share of the lights and adds them
+// straight into the one shared buffer, a band of rows at a time, holding that
+// band's pthread mutex. The kernel's addition is saturating and of non-negative
+// values, so it is order-free: whichever thread reaches a band first, the bits are
+// the same.
 //
-// What splitting the lights costs (README, "How the course model runs fast"): a
-// pixel that only the two halves together make white is no longer skipped by
-// the later lights. Merging each light as soon as it is done, and handing back
-// what the shared buffer has made white, wins some of that back on a scene that
-// saturates but costs a pass over the box per light everywhere: measured, it lost
-// on two of the course's three large scenes, so each buffer is merged once.
+// Why bands and not private buffers merged at the end (README, "How the course
+// model runs fast"): a pixel that is already white needs no more lights, and with
+// private buffers a thread only sees its own lights, so a pixel made white by two
+// shares together is lit by every later light of both. In the shared buffer the
+// second thread to reach a band sees all that the first added, so the threads
+// together skip what one thread would, and nothing is merged. Threads start at
+// bands spread over the image and pass over a band another thread holds, coming
+// back to it later, so they rarely wait; the thread that adds the last share to a
+// band shades it.
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
 #include "engines/engines.hpp"
 #include "engines/split.hpp"
@@ -21,9 +24,14 @@
 namespace raycaster::detail {
 namespace {
 
-// Shading is cheap (a table lookup per channel): below this many rows per thread
-// (at any width) starting the threads costs more than it saves.
-constexpr std::size_t kShadeRowsPerThread = 64;
+// Rows per band: enough bands for the threads to stay apart, few enough that the
+// per-band work (a lock and a call per light) stays small beside the pixels.
+constexpr int kBandRows = 8;
+
+struct Band {
+    PthreadMutex mutex;
+    std::size_t visits = 0;  // threads that have added their share; guarded by mutex
+};
 
 }  // namespace
 
@@ -34,55 +42,58 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
 
     const auto t0 = clock::now();
     const std::vector<Box> boxes = reaches(job);
-    const auto shared = job.kernel.make_buffer(reached_box(boxes));
-    PthreadMutex mutex;
+    const Box all = reached_box(boxes);
+    const auto shared = job.kernel.make_buffer(all);
+    Image out(job.image.x1, job.image.y1);
+    const std::size_t band_count = all.empty() ? 0 : static_cast<std::size_t>((all.y1 - all.y0 + kBandRows - 1) / kBandRows);
+    std::vector<Band> bands(band_count);
+    const auto band_box = [&](std::size_t b) {
+        const int y0 = all.y0 + static_cast<int>(b) * kBandRows;
+        return Box{all.x0, y0, all.x1, std::min(all.y1, y0 + kBandRows)};
+    };
     std::vector<RenderStats> per_thread(threads);
     run_on_threads(threads, [&](std::size_t t) {
         const Range mine = split(count, threads, t);
-        // The thread's lights go into private buffers covering only what they
-        // reach. Consecutive lights share a buffer while their bounding box is no
-        // larger than their boxes together; otherwise the buffer is merged first,
-        // so private memory never exceeds the sum of the thread's light boxes.
-        std::size_t i = mine.begin;
-        while (i < mine.end) {
-            Box box = job.kernel.reach(job.lights[i]);
-            std::int64_t separate = box.area();
-            std::size_t end = i + 1;
-            for (; end < mine.end; ++end) {
-                const Box next = job.kernel.reach(job.lights[end]);
-                if (box.unite(next).area() > separate + next.area()) break;
-                box = box.unite(next);
-                separate += next.area();
+        // Each light's region-independent work, done once for all its bands.
+        std::vector<std::unique_ptr<const LightSetup>> plans;
+        for (std::size_t i = mine.begin; i < mine.end; ++i) plans.push_back(job.kernel.plan(job.lights[i], per_thread[t]));
+        const auto add_share = [&](std::size_t b) {
+            const Box rows = band_box(b);
+            for (std::size_t i = mine.begin; i < mine.end; ++i) {
+                if (boxes[i].intersect(rows).empty()) continue;
+                job.kernel.light(job.lights[i], plans[i - mine.begin].get(), rows, *shared, per_thread[t]);
             }
-            const auto local = job.kernel.make_buffer(box);
-            for (; i < end; ++i) job.kernel.light(job.lights[i], box, *local, per_thread[t]);
-            PthreadMutex::Lock lock(mutex);
-            job.kernel.merge(*shared, *local);
+            if (++bands[b].visits == threads) shade_reached(job, *shared, boxes, rows, out);
+        };
+        // Every band once, starting at this thread's part of the image. A band held
+        // by another thread is passed over and tried again on the next sweep; when
+        // every band left is held, the thread waits for the first of them.
+        std::vector<std::size_t> left(band_count);
+        const std::size_t start = band_count * t / threads;
+        for (std::size_t k = 0; k < band_count; ++k) left[k] = (start + k) % band_count;
+        while (!left.empty()) {
+            std::vector<std::size_t> held;
+            for (const std::size_t b : left) {
+                PthreadMutex::Lock lock(bands[b].mutex, std::try_to_lock);
+                if (!lock.owns()) {
+                    held.push_back(b);
+                    continue;
+                }
+                add_share(b);
+            }
+            if (held.size() == left.size()) {
+                PthreadMutex::Lock lock(bands[held.front()].mutex);
+                add_share(held.front());
+                held.erase(held.begin());
+            }
+            left = std::move(held);
         }
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);
     const auto t1 = clock::now();
-
-    // Shading starts once every light is in: the lighting threads are all joined.
-    // It is split by rows over as many threads again (each writes only its rows),
-    // unless the image is too small to repay starting them.
-    Image out(job.image.x1, job.image.y1);
-    const auto height = static_cast<std::size_t>(job.image.y1);
-    const std::size_t shaders = std::max<std::size_t>(1, std::min(threads, height / kShadeRowsPerThread));
-    const auto shade_rows = [&](std::size_t t) {
-        const Range rows = split(height, shaders, t);
-        const Box band{job.image.x0, static_cast<int>(rows.begin), job.image.x1, static_cast<int>(rows.end)};
-        shade_reached(job, *shared, boxes, band, out);
-    };
-    if (shaders > 1) {
-        run_on_threads(shaders, shade_rows);
-    } else {
-        shade_rows(0);
-    }
-    const auto t2 = clock::now();
     stats.threads = static_cast<int>(threads);
-    stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();
-    stats.shade_seconds = std::chrono::duration<double>(t2 - t1).count();
+    stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();  // shading is inside the threads
+    stats.shade_seconds = 0;
     return out;
 }
 

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <mutex>  // std::try_to_lock_t
 
 namespace raycaster::detail {
 
@@ -31,12 +32,18 @@ public:
     class Lock {
     public:
         explicit Lock(PthreadMutex& m) : mutex_(m.mutex_) { pthread_mutex_lock(&mutex_); }
-        ~Lock() { pthread_mutex_unlock(&mutex_); }
+        // Takes the mutex only if no one holds it; owns() says whether it did.
+        Lock(PthreadMutex& m, std::try_to_lock_t) : mutex_(m.mutex_), owns_(pthread_mutex_trylock(&mutex_) == 0) {}
+        ~Lock() {
+            if (owns_) pthread_mutex_unlock(&mutex_);
+        }
         Lock(const Lock&) = delete;
         Lock& operator=(const Lock&) = delete;
+        bool owns() const { return owns_; }
 
     private:
         pthread_mutex_t& mutex_;
+        bool owns_ = true;
     };
 
 private:
