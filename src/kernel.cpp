@@ -263,14 +263,18 @@ const std::uint8_t* shade_table() {
 void CourseKernel::shade(const LightBuffer& buffer, Box region, Image& out) const {
     const auto& acc = static_cast<const CourseBuffer&>(buffer);
     const std::uint8_t* table = shade_table();
-    for (int y = region.y0; y < region.y1; ++y) {
-        for (int x = region.x0; x < region.x1; ++x) {
-            if (obstacles_.solid_unchecked(x, y)) {
-                out.at(x, y) = kBlack;
-                continue;
-            }
-            const Color i = acc.at(x, y), s = scene_.at(x, y);
-            out.at(x, y) = {table[i.r * 256 + s.r], table[i.g * 256 + s.g], table[i.b * 256 + s.b]};
+    if (region.empty()) return;
+    const int n = region.x1 - region.x0;
+    for (int y = region.y0; y < region.y1; ++y) {  // by row pointers: index [k] is pixel (x0 + k, y)
+        const std::uint8_t* flags = obstacles_.row(y) + region.x0;
+        const Color* light = &acc.at(region.x0, y);
+        const Color* scene = &scene_.pixels()[static_cast<std::size_t>(y) * static_cast<std::size_t>(scene_.width()) +
+                                              static_cast<std::size_t>(region.x0)];
+        Color* shaded = &out.at(region.x0, y);
+        for (int k = 0; k < n; ++k) {
+            const Color i = light[k], s = scene[k];
+            const Color lit{table[i.r * 256 + s.r], table[i.g * 256 + s.g], table[i.b * 256 + s.b]};
+            shaded[k] = ObstacleMap::is_solid_flag(flags[k]) ? kBlack : lit;
         }
     }
 }

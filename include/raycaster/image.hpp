@@ -2,6 +2,7 @@
 // (0, 0) the top-left pixel. PNG reading and writing live in png.hpp.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -22,7 +23,10 @@ public:
             throw std::invalid_argument("image size " + std::to_string(width) + "x" +
                                         std::to_string(height) + " is negative");
         }
-        pixels_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), fill);
+        // Value-initialised pixels are black, and zeroing them compiles to a memset
+        // where a fill with an arbitrary colour is a loop of 3-byte stores.
+        pixels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+        if (fill != kBlack) std::fill(pixels_.begin(), pixels_.end(), fill);
     }
 
     // Adopts `pixels` (row-major). Throws std::invalid_argument when the pixel
