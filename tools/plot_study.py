@@ -428,7 +428,7 @@ def findings(tables):
             R.append(text + ".")
         ratios = [one["lights"] / seq.median, one["columns"] / seq.median]
         verdict = ("Both above 1: that is the cost of starting and joining a pthread and, for the light engine, "
-                   "of its private accumulator and merge." if min(ratios) > 1.0 else
+                   "of taking a band's lock per band." if min(ratios) > 1.0 else
                    "A ratio below 1 cannot come from doing more work; it measures the run-to-run noise of a "
                    "shared machine, which is larger than the threading overhead here." if min(ratios) < 0.95 else
                    "The overhead of one pthread and its bookkeeping is within the noise.")
@@ -496,12 +496,12 @@ def findings(tables):
         l1 = sd.stat(sd.engine_rows(t, "lights", lights=one)).median
         c1 = sd.stat(sd.engine_rows(t, "columns", lights=one)).median
         s1 = sd.stat(sd.engine_rows(t, "sequential", lights=one)).median
-        A.append(f"The light engine's granularity and merge. With {int(one)} light(s) the light engine has at most "
+        A.append(f"The light engine's granularity. With {int(one)} light(s) the light engine has at most "
                  f"{int(one)} thread(s) of work: {fmt_x(s1 / l1)} speedup against {fmt_x(s1 / c1)} for the column "
-                 "engine. Each of its threads lights private buffers covering its lights' reach and adds them "
-                 "into the shared image under a pthread mutex, so its merge costs one pass over those buffers "
-                 "per thread, serialised by the lock; the column engine needs no merge because its threads own "
-                 "disjoint columns.")
+                 "engine. Its threads add their lights straight into the shared accumulator, a band of rows at "
+                 "a time under that band's pthread mutex, so a thread never sees fewer lights than it would "
+                 "alone and nothing is merged; but it cannot split fewer lights than threads, where the column "
+                 "engine splits the columns.")
     if "density" in tables:
         t = tables["density"]
         pts = sd.series(sd.engine_rows(t, "sequential"), "density")
@@ -696,7 +696,8 @@ IMPLEMENTATION = (
     "pixels; it skips pairs that cannot change the result exactly (beyond the light's reach, already white, "
     "obstacle pixels, no obstacle near the segment) and walks the rest with the course's float walk. Three "
     "schedulers share it: sequential (no threading code), light-parallel (pthreads, each a contiguous share of "
-    "the lights lit into private buffers over their reach, merged under a pthread mutex) and column-parallel "
+    "the lights added straight into the shared accumulator a band of rows at a time, under that band's pthread "
+    "mutex) and column-parallel "
     "(pthreads; by default one contiguous block of columns per thread, the assignment's split, or on request "
     "chunks of columns handed to whichever thread is free; no merge). Every engine gives the same bits; the "
     "harness checks that every measured image equals the course-exact one.")

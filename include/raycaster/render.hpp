@@ -14,7 +14,7 @@ namespace raycaster {
 // How the work is scheduled. Every engine produces the same bits.
 enum class Engine {
     sequential,  // one thread, no threading code at all
-    lights,      // pthreads, each a contiguous share of the lights, merged under a mutex
+    lights,      // pthreads, each a contiguous share of the lights, added band by band under a mutex per band
     columns,     // pthreads, each a contiguous block of columns (or chunks: column_chunk)
 };
 
@@ -79,11 +79,11 @@ struct RenderStats {
     std::uint64_t steps = 0;             // steps taken by those walks
     std::uint64_t shadowed = 0;          // pairs found in shadow (by map or walk)
     std::uint64_t map_cells = 0;         // obstacle cells entered into shadow maps
-    int threads = 0;                     // threads the engine started to light (0 for sequential;
-                                         // the light engine's shading threads are not counted)
+    int threads = 0;                     // threads the engine started (0 for sequential)
     double prepare_seconds = 0;          // building the obstacle tables
-    double light_seconds = 0;            // accumulating light (including any merge)
-    double shade_seconds = 0;            // the final shading pass
+    double light_seconds = 0;            // accumulating light (and, for the parallel engines, shading)
+    double shade_seconds = 0;            // the final shading pass (0 for the parallel engines: their
+                                         // threads shade as they go)
 };
 
 // Renders `scene` lit by `lights`. With the default options this is the course
