@@ -1,7 +1,11 @@
 // Column-parallel: each thread takes a contiguous block of columns (or, with
 // column_chunk > 0, chunks of that many columns, one at a time, as it finishes the
-// last), lights it from every light into its own buffer and shades it. Threads write only their own
-// columns of the output image, so no lock is needed.
+// last), lights it from every light and shades it. Threads write only their own
+// columns of the one accumulator and of the output image, so no lock is needed.
+// The accumulator is allocated once, by the calling thread: buffers allocated in
+// the threads came from per-thread malloc arenas, which hand their pages back
+// between renders, so every render faulted them in again (large_dense.png, 2
+// threads: 48 more page faults per render than with 1).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -24,6 +28,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     Image out(job.image.x1, job.image.y1);
     std::vector<RenderStats> per_thread(threads);
     const std::vector<Box> boxes = reaches(job);
+    const auto buffer = job.kernel.make_buffer(reached_box(boxes));
     // Each light's region-independent setup (its shadow map) is built once, by the
     // first block that needs it, and shared: block t visits the lights starting
     // at its own offset, so the blocks build different lights' maps at the same
@@ -69,8 +74,8 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             return {begin, std::min(width, begin + chunk)};
         };
         for (Range mine = take(); !mine.empty(); mine = take()) {
-            const Box columns{static_cast<int>(mine.begin), 0, static_cast<int>(mine.end), job.image.y1};
-            const auto buffer = job.kernel.make_buffer(columns);
+            const Box columns =
+                Box{static_cast<int>(mine.begin), 0, static_cast<int>(mine.end), job.image.y1}.intersect(buffer->box());
             for (std::size_t k = 0; k < count; ++k) {
                 const std::size_t i = (first + k) % count;
                 if (boxes[i].intersect(columns).empty()) continue;

@@ -28,7 +28,7 @@ namespace {
 // Within those, bands are as tall as allowed: each band cycles through every light's
 // shadow map, so taller bands reuse each map from cache over more rows (on
 // large.png, 8 lights, one thread, cachegrind counted 816k first-level data misses
-// with 8-row bands, 674k with 64, and 648k for the sequential engine).
+// with 8-row bands, 673k with 64, and 648k for the sequential engine).
 constexpr int kBandsPerThread = 8;
 constexpr int kMinBandRows = 8, kMaxBandRows = 64;
 
@@ -63,7 +63,9 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
         const Range mine = split(count, threads, t);
         // Each light's region-independent work, done once for all its bands.
         std::vector<std::unique_ptr<const LightSetup>> plans;
-        for (std::size_t i = mine.begin; i < mine.end; ++i) plans.push_back(job.kernel.plan(job.lights[i], per_thread[t]));
+        for (std::size_t i = mine.begin; i < mine.end; ++i) {
+            plans.push_back(job.kernel.plan(job.lights[i], per_thread[t]));
+        }
         const auto add_share = [&](std::size_t b) {
             const Box rows = band_box(b);
             for (std::size_t i = mine.begin; i < mine.end; ++i) {
