@@ -1,11 +1,12 @@
 // Column-parallel: each thread takes a contiguous block of columns (or, with
 // column_chunk > 0, chunks of that many columns, one at a time, as it finishes the
-// last), lights it from every light and shades it. Threads write only their own
-// columns of the one accumulator and of the output image, so no lock is needed.
-// The accumulator is allocated once, by the calling thread: buffers allocated in
-// the threads came from per-thread malloc arenas, which hand their pages back
-// between renders, so every render faulted them in again (large_dense.png, 2
-// threads: 48 more page faults per render than with 1).
+// last), lights it from every light into that piece's own buffer and shades it.
+// Threads write only their own columns of the output image, so no lock is needed.
+// The pieces' buffers are separate, so no two threads write one cache line of
+// them, and all are allocated by the calling thread before the threads start:
+// buffers allocated in the threads came from per-thread malloc arenas, which hand
+// their pages back between renders, so every render faulted them in again
+// (large_dense.png, 2 threads: 48 more page faults per render than with 1).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -28,7 +29,20 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     Image out(job.image.x1, job.image.y1);
     std::vector<RenderStats> per_thread(threads);
     const std::vector<Box> boxes = reaches(job);
-    const auto buffer = job.kernel.make_buffer(reached_box(boxes));
+    const Box reached = reached_box(boxes);
+    // Piece p: block p of `threads`, or chunk p.
+    const std::size_t piece_count = chunk > 0 ? pieces : threads;
+    const auto piece = [&](std::size_t p) -> Range {
+        if (chunk == 0) return split(width, threads, p);
+        const std::size_t begin = p * chunk;
+        return {begin, std::min(width, begin + chunk)};
+    };
+    const auto piece_box = [&](std::size_t p) {
+        const Range r = piece(p);
+        return Box{static_cast<int>(r.begin), 0, static_cast<int>(r.end), job.image.y1}.intersect(reached);
+    };
+    std::vector<std::unique_ptr<LightBuffer>> buffers(piece_count);
+    for (std::size_t p = 0; p < piece_count; ++p) buffers[p] = job.kernel.make_buffer(piece_box(p));
     // Each light's region-independent setup (its shadow map) is built once, by the
     // first block that needs it, and shared: block t visits the lights starting
     // at its own offset, so the blocks build different lights' maps at the same
@@ -63,19 +77,18 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     run_on_threads(threads, [&](std::size_t t) {
         const std::size_t first = split(count, threads, t).begin;
         bool block_done = false;
-        // The thread's next columns: its block once, or the next free chunk; empty when none is left.
-        const auto take = [&]() -> Range {
+        // The thread's next piece: its block once, or the next free chunk; piece_count when none is left.
+        const auto take = [&]() -> std::size_t {
             if (chunk == 0) {
-                if (block_done) return {};
+                if (block_done) return piece_count;
                 block_done = true;
-                return split(width, threads, t);
+                return t;
             }
-            const std::size_t begin = std::min(width, next_chunk.fetch_add(1) * chunk);
-            return {begin, std::min(width, begin + chunk)};
+            return std::min(piece_count, next_chunk.fetch_add(1));
         };
-        for (Range mine = take(); !mine.empty(); mine = take()) {
-            const Box columns =
-                Box{static_cast<int>(mine.begin), 0, static_cast<int>(mine.end), job.image.y1}.intersect(buffer->box());
+        for (std::size_t p = take(); p < piece_count; p = take()) {
+            const Box columns = piece_box(p);
+            const auto buffer = std::move(buffers[p]);  // freed once its columns are shaded
             for (std::size_t k = 0; k < count; ++k) {
                 const std::size_t i = (first + k) % count;
                 if (boxes[i].intersect(columns).empty()) continue;
