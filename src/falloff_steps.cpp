@@ -1,6 +1,7 @@
 #include "falloff_steps.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -64,6 +65,8 @@ std::int64_t FalloffSteps::levels(Color color) {
 }
 
 FalloffSteps::FalloffSteps(Color color, double strength, std::int64_t max_d2) {
+    assert(strength > 0 && strength <= kMaxStrength);
+    assert(max_d2 < (std::int64_t{1} << 62));
     if (max_d2 >= 0) {
         for (const std::uint8_t c : DistinctChannels(color)) {
             for (int level = 1; level <= c; ++level) last_.push_back(last_at_level(c, level, strength, max_d2));

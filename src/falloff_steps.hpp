@@ -24,7 +24,8 @@ public:
     static constexpr double kMaxStrength = 1099511627776.0;  // 2^40
 
     // The steps for d^2 in [0, max_d2]; beyond max_d2 the contribution is taken to
-    // be 0, which prepare_light's max_d2 guarantees. Needs 0 < strength <= kMaxStrength.
+    // be 0, which prepare_light's max_d2 guarantees. Needs 0 < strength <= kMaxStrength
+    // and max_d2 < 2^62 (a light's reach within an image; the search adds to it).
     FalloffSteps(Color color, double strength, std::int64_t max_d2);
 
     // The levels searched for `color`: the sum of its distinct channel values.

@@ -2,8 +2,10 @@
 // column_chunk > 0, chunks of that many columns, one at a time, as it finishes the
 // last), lights it from every light into that piece's own buffer and shades it.
 // Threads write only their own columns of the output image, so no lock is needed.
-// The pieces' buffers are separate, so no two threads write one cache line of
-// them, and all are allocated by the calling thread before the threads start:
+// The pieces' buffers are separate (two threads can share at most the one cache
+// line where two buffers meet, where one shared buffer would share a line in every
+// row at each block boundary), and all are allocated by the calling thread before
+// the threads start, so in chunk mode they cover the whole reach at once:
 // buffers allocated in the threads came from per-thread malloc arenas, which hand
 // their pages back between renders, so every render faulted them in again
 // (large_dense.png, 2 threads: 48 more page faults per render than with 1).

@@ -11,8 +11,8 @@
 // second thread to reach a band sees all that the first added, so the threads
 // together skip what one thread would, and nothing is merged. Threads start at
 // bands spread over the image and pass over a band another thread holds, coming
-// back to it later, so they rarely wait; the thread that adds the last share to a
-// band shades it.
+// back to it later, so they rarely wait; the thread that adds the last lights to
+// a band shades it.
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -32,9 +32,19 @@ namespace {
 constexpr int kBandsPerThread = 8;
 constexpr int kMinBandRows = 8, kMaxBandRows = 64;
 
+// A thread sweeps the bands once per group of this many of its lights, holding
+// only that group's plans (a shadow map can take a megabyte): memory stays bounded
+// however many lights there are.
+constexpr std::size_t kLightsPerSweep = 8;
+
+// How many sweeps thread t of `threads` makes over `count` lights.
+std::size_t sweeps(std::size_t count, std::size_t threads, std::size_t t) {
+    return (split(count, threads, t).size() + kLightsPerSweep - 1) / kLightsPerSweep;
+}
+
 struct Band {
     PthreadMutex mutex;
-    std::size_t visits = 0;  // threads that have added their share; guarded by mutex
+    std::size_t visits = 0;  // sweeps that have added their lights; guarded by mutex
 };
 
 }  // namespace
@@ -59,43 +69,48 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
         return Box{all.x0, y0, all.x1, std::min(all.y1, y0 + band_rows)};
     };
     std::vector<RenderStats> per_thread(threads);
+    std::size_t all_sweeps = 0;  // a band is complete once every sweep has been through it
+    for (std::size_t t = 0; t < threads; ++t) all_sweeps += sweeps(count, threads, t);
     run_on_threads(threads, [&](std::size_t t) {
         const Range mine = split(count, threads, t);
-        // Each light's region-independent work, done once for all its bands.
-        std::vector<std::unique_ptr<const LightSetup>> plans;
-        for (std::size_t i = mine.begin; i < mine.end; ++i) {
-            plans.push_back(job.kernel.plan(job.lights[i], per_thread[t]));
-        }
-        const auto add_share = [&](std::size_t b) {
-            const Box rows = band_box(b);
-            for (std::size_t i = mine.begin; i < mine.end; ++i) {
-                if (boxes[i].intersect(rows).empty()) continue;
-                job.kernel.light(job.lights[i], plans[i - mine.begin].get(), rows, *shared, per_thread[t]);
+        for (std::size_t first = mine.begin; first < mine.end; first += kLightsPerSweep) {
+            const Range group{first, std::min(mine.end, first + kLightsPerSweep)};
+            // Each light's region-independent work, done once for all its bands.
+            std::vector<std::unique_ptr<const LightSetup>> plans;
+            for (std::size_t i = group.begin; i < group.end; ++i) {
+                plans.push_back(job.kernel.plan(job.lights[i], per_thread[t]));
             }
-            if (++bands[b].visits == threads) shade_reached(job, *shared, boxes, rows, out);
-        };
-        // Every band once, starting at this thread's part of the image. A band held
-        // by another thread is passed over and tried again on the next sweep; when
-        // every band left is held, the thread waits for the first of them.
-        std::vector<std::size_t> left(band_count);
-        const std::size_t start = band_count * t / threads;
-        for (std::size_t k = 0; k < band_count; ++k) left[k] = (start + k) % band_count;
-        while (!left.empty()) {
-            std::vector<std::size_t> held;
-            for (const std::size_t b : left) {
-                PthreadMutex::Lock lock(bands[b].mutex, std::try_to_lock);
-                if (!lock.owns()) {
-                    held.push_back(b);
-                    continue;
+            const auto add_group = [&](std::size_t b) {
+                const Box rows = band_box(b);
+                for (std::size_t i = group.begin; i < group.end; ++i) {
+                    if (boxes[i].intersect(rows).empty()) continue;
+                    job.kernel.light(job.lights[i], plans[i - group.begin].get(), rows, *shared, per_thread[t]);
                 }
-                add_share(b);
+                if (++bands[b].visits == all_sweeps) shade_reached(job, *shared, boxes, rows, out);
+            };
+            // Every band once, starting at this thread's part of the image. A band
+            // held by another thread is passed over and tried again on the next
+            // pass; when every band left is held, the thread waits for the first.
+            std::vector<std::size_t> left(band_count);
+            const std::size_t start = band_count * t / threads;
+            for (std::size_t k = 0; k < band_count; ++k) left[k] = (start + k) % band_count;
+            while (!left.empty()) {
+                std::vector<std::size_t> held;
+                for (const std::size_t b : left) {
+                    PthreadMutex::Lock lock(bands[b].mutex, std::try_to_lock);
+                    if (!lock.owns()) {
+                        held.push_back(b);
+                        continue;
+                    }
+                    add_group(b);
+                }
+                if (held.size() == left.size()) {
+                    PthreadMutex::Lock lock(bands[held.front()].mutex);
+                    add_group(held.front());
+                    held.erase(held.begin());
+                }
+                left = std::move(held);
             }
-            if (held.size() == left.size()) {
-                PthreadMutex::Lock lock(bands[held.front()].mutex);
-                add_share(held.front());
-                held.erase(held.begin());
-            }
-            left = std::move(held);
         }
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);

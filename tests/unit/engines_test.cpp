@@ -212,6 +212,34 @@ TEST(EngineAgreement, RandomScenesAllEnginesMatchTheModel) {
     EXPECT_GT(lit_pixels, 10000);
 }
 
+TEST(EngineAgreement, ManyLightsTakeSeveralSweepsOfTheBands) {
+    // The light engine sweeps the bands once per group of 8 of a thread's lights:
+    // with 17 to 40 lights one thread makes 3 to 5 sweeps, two threads 2 or 3 each.
+    std::mt19937 rng(77);
+    std::uniform_int_distribution<int> lights_n(17, 40), byte(0, 255);
+    std::uniform_real_distribution<double> log_strength(std::log(0.5), std::log(2000.0));
+    int lit_pixels = 0;
+    for (int n = 0; n < 60; ++n) {
+        Scene s = random_scene(rng, n);
+        std::uniform_int_distribution<int> lx(0, s.image.width() - 1), ly(0, s.image.height() - 1);
+        s.lights.resize(static_cast<std::size_t>(lights_n(rng)));
+        for (Light& l : s.lights) {
+            l.position = {lx(rng), ly(rng)};
+            l.color = {static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng)),
+                       static_cast<std::uint8_t>(byte(rng))};
+            l.strength = std::exp(log_strength(rng));
+        }
+        SCOPED_TRACE(s.name + ", made " + std::to_string(s.lights.size()) + " lights");
+        const Image expected = model::render(s.image, s.lights);
+        for (const Color c : expected.pixels()) lit_pixels += c != kBlack;
+        for (const int threads : {1, 2, 3}) {
+            ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::lights, threads})))
+                << threads << " threads";
+        }
+    }
+    EXPECT_GT(lit_pixels, 1000);
+}
+
 TEST(EngineAgreement, EntryPointsEqualRender) {
     std::mt19937 rng(7);
     for (int n = 0; n < 50; ++n) {
