@@ -138,10 +138,6 @@ std::unique_ptr<LightBuffer> CourseKernel::make_buffer(Box box) const { return s
 
 Box CourseKernel::reach(const PreparedLight& light) const { return prune_ ? light.reach : obstacles_.bounds(); }
 
-void CourseKernel::merge(LightBuffer& into, const LightBuffer& from) const {
-    static_cast<CourseBuffer&>(into).add(static_cast<const CourseBuffer&>(from));
-}
-
 namespace {
 
 // With pruning, a light whose rays to its receivers meet no obstacle lights every

@@ -125,7 +125,7 @@ PreparedLight prepare_light(const Light& light, Box image);
 
 // Light accumulated over a box of pixels, row-major. What a cell holds depends on
 // the kernel (8-bit saturating channels for the course model); engines only ever
-// create, fill, merge and shade buffers through a Kernel.
+// create, fill and shade buffers through a Kernel.
 class LightBuffer {
 public:
     explicit LightBuffer(Box box) : box_(box) {}
@@ -143,7 +143,8 @@ private:
 };
 
 // A LightBuffer of `Cell`s; `Cell` must offer saturating_add(Cell, Cell), which
-// must be commutative and associative so that merge order never matters.
+// must be commutative and associative so that the order in which lights are added
+// never matters.
 template <class Cell>
 class Buffer final : public LightBuffer {
 public:
@@ -152,18 +153,6 @@ public:
 
     Cell& at(int x, int y) { return cells_[offset(x, y)]; }
     const Cell& at(int x, int y) const { return cells_[offset(x, y)]; }
-
-    // Adds `other` into this buffer over the overlap of the two boxes.
-    void add(const Buffer& other) {
-        const Box b = box().intersect(other.box());
-        if (b.empty()) return;
-        for (int y = b.y0; y < b.y1; ++y) {
-            Cell* mine = &at(b.x0, y);
-            const Cell* theirs = &other.at(b.x0, y);
-            const int n = b.x1 - b.x0;
-            for (int i = 0; i < n; ++i) mine[i] = saturating_add(mine[i], theirs[i]);
-        }
-    }
 
 private:
     std::vector<Cell> cells_;
@@ -199,8 +188,6 @@ public:
         (void)plan;
         this->light(light, region, buf, stats);
     }
-    // Adds `from` into `into` over their overlap. Order-free.
-    virtual void merge(LightBuffer& into, const LightBuffer& from) const = 0;
     // Writes the final colour of every pixel of `region` (inside buf's box) to out.
     // A pixel with nothing accumulated must come out black: engines skip shading
     // pixels that no light reaches.
@@ -221,7 +208,6 @@ public:
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;
     void light(const PreparedLight& light, const LightSetup* plan, Box region, LightBuffer& buf,
                RenderStats& stats) const override;
-    void merge(LightBuffer& into, const LightBuffer& from) const override;
     void shade(const LightBuffer& buf, Box region, Image& out) const override;
 
 private:

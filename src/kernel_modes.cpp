@@ -253,14 +253,6 @@ Box ModesKernel::reach(const PreparedLight& light) const {
     return p.max_d2 < 0 ? Box{} : p.reach;
 }
 
-void ModesKernel::merge(LightBuffer& into, const LightBuffer& from) const {
-    if (options_.shading == Shading::precise) {
-        static_cast<Buffer<FixedColor>&>(into).add(static_cast<const Buffer<FixedColor>&>(from));
-    } else {
-        static_cast<Buffer<Color>&>(into).add(static_cast<const Buffer<Color>&>(from));
-    }
-}
-
 void ModesKernel::light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const {
     this->light(light, nullptr, region, buf, stats);
 }

@@ -26,7 +26,7 @@
 // Determinism: every (pixel, light) contribution is computed from start to end by
 // one call, in a fixed order, and buffers add integers with a saturating add that
 // is commutative and associative. So the result never depends on the engine, the
-// thread count or the order in which threads merge.
+// thread count or the order in which threads add their lights.
 #pragma once
 
 #include <cstdint>
@@ -42,7 +42,7 @@ namespace raycaster::detail {
 
 // Precise shading's cell: per channel, light in units of 2^-32 of one 8-bit step,
 // capped at 255 (anything above shades to white anyway). For non-negative values
-// min(a + b, cap) is commutative and associative, so merge order never matters.
+// min(a + b, cap) is commutative and associative, so the order lights are added in never matters.
 struct FixedColor {
     static constexpr int kFractionBits = 32;
     static constexpr std::uint64_t kOne = std::uint64_t{1} << kFractionBits;
@@ -100,7 +100,6 @@ public:
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;
     void light(const PreparedLight& light, const LightSetup* setup, Box region, LightBuffer& buf,
                RenderStats& stats) const override;
-    void merge(LightBuffer& into, const LightBuffer& from) const override;
     void shade(const LightBuffer& buf, Box region, Image& out) const override;
 
     LightPlan light_plan(const PreparedLight& light) const;

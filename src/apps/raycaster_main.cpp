@@ -63,17 +63,25 @@ struct UsageError : std::invalid_argument {
     using std::invalid_argument::invalid_argument;
 };
 
-// A positive decimal integer; values above `cap` become `cap` (digits beyond
-// what a long holds included), so "a maximum of 10^30 threads" means "as many
-// as can be used". Throws UsageError naming the option and the text otherwise.
-long parse_positive(const std::string& text, const char* option, long cap) {
+// A decimal integer, at least 1 (or 0 too, with zero_allowed), with an optional
+// '+'; values above `cap` become `cap` (digits beyond what a long holds included),
+// so "a maximum of 10^30 threads" means "as many as can be used". Throws
+// UsageError naming the option and the text otherwise.
+long parse_count(const std::string& text, const char* option, bool zero_allowed, long cap) {
     std::size_t first = 0;
     if (!text.empty() && text[0] == '+') first = 1;
     bool digits = text.size() > first;
     for (std::size_t i = first; i < text.size(); ++i) digits = digits && text[i] >= '0' && text[i] <= '9';
-    if (!digits) throw UsageError(std::string(option) + " must be a positive integer, got '" + text + "'");
+    if (!digits) {
+        throw UsageError(std::string(option) + (zero_allowed ? " must be 0 or a positive integer, got '"
+                                                             : " must be a positive integer, got '") +
+                         text + "'");
+    }
     const std::size_t start = text.find_first_not_of('0', first);
-    if (start == std::string::npos) throw UsageError(std::string(option) + " must be at least 1, got '" + text + "'");
+    if (start == std::string::npos) {
+        if (zero_allowed) return 0;
+        throw UsageError(std::string(option) + " must be at least 1, got '" + text + "'");
+    }
     const std::string significant = text.substr(start);
     if (significant.size() > 18) return cap;  // more than any long below 10^18 holds
     const long v = std::stol(significant);
@@ -244,16 +252,10 @@ int run(int argc, char** argv) {
     long column_chunk = kDefaultColumnChunk;
     try {
         app.parse(argc, argv);
-        threads = parse_positive(threads_text, "--threads", kMaxThreads);
-        max_pixels = parse_positive(max_pixels_text, "--max-pixels", std::numeric_limits<long>::max());
+        threads = parse_count(threads_text, "--threads", false, kMaxThreads);
+        max_pixels = parse_count(max_pixels_text, "--max-pixels", false, std::numeric_limits<long>::max());
         // 0, or a positive count (chunks wider than the image act as one block).
-        const std::size_t sign = !chunk_text.empty() && chunk_text[0] == '+' ? 1 : 0;
-        const bool zero = chunk_text.size() > sign && chunk_text.find_first_not_of('0', sign) == std::string::npos;
-        try {
-            column_chunk = zero ? 0 : parse_positive(chunk_text, "--column-chunk", std::numeric_limits<int>::max());
-        } catch (const UsageError&) {
-            throw UsageError("--column-chunk must be 0 or a positive integer, got '" + chunk_text + "'");
-        }
+        column_chunk = parse_count(chunk_text, "--column-chunk", true, std::numeric_limits<int>::max());
         if (output.empty()) throw UsageError("--output must not be empty");
     } catch (const CLI::ParseError& e) {
         const int code = app.exit(e);
