@@ -59,7 +59,7 @@ add_library(raycaster STATIC
   src/quality.cpp
   src/visibility/exact.cpp
   src/visibility/fast.cpp
-  src/visibility/course_map.cpp)
+  src/visibility/sweep.cpp)
 add_library(raycaster::raycaster ALIAS raycaster)
 target_include_directories(raycaster
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -9,7 +9,7 @@
 #include "raycaster/walk.hpp"
 #include "engines/spans.hpp"
 #include "falloff_steps.hpp"
-#include "visibility/course_map.hpp"
+#include "visibility/sweep.hpp"
 
 namespace raycaster::detail {
 
@@ -140,12 +140,10 @@ Box CourseKernel::reach(const PreparedLight& light) const { return prune_ ? ligh
 
 namespace {
 
-// With pruning, a light whose rays to its receivers meet no obstacle lights every
-// open pixel; otherwise a shadow map decides most pixels without walking. A light
-// over many pixels also reads its contribution from steps instead of exp().
+// With pruning, the sweep decides which pixels the light reaches; a light over many
+// pixels also reads its contribution from steps instead of exp().
 struct CourseSetup final : LightSetup {
-    bool clear = false;
-    std::optional<CourseShadowMap> map;
+    VisibilityMask mask;
     std::optional<FalloffSteps> steps;
 };
 
@@ -155,17 +153,15 @@ constexpr std::int64_t kStepsReceiversPerLevel = 4;
 
 }  // namespace
 
+
 std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& prepared, Box receivers,
                                                         RenderStats& stats) const {
     if (!prune_ || prepared.max_d2 < 0 || receivers.empty()) return nullptr;
-    const PixelLocation from = prepared.light.position;
     auto plan = std::make_unique<CourseSetup>();
-    const Box span = receivers.unite(Box{from.x, from.y, from.x + 1, from.y + 1});
-    plan->clear = obstacles_.clear(Box{span.x0 - 1, span.y0 - 1, span.x1 + 1, span.y1 + 1});
-    if (!plan->clear) {
-        plan->map.emplace(obstacles_, from, receivers);
-        stats.map_cells += plan->map->cells();
-    }
+    SweepCounts counts;
+    plan->mask = sweep_visibility(obstacles_, prepared.light.position, receivers, prepared.max_d2,
+                                  SweepModel::course, counts);
+    add_sweep_counts(stats, counts);
     if (prepared.light.strength <= FalloffSteps::kMaxStrength &&
         receivers.area() >= kStepsReceiversPerLevel * FalloffSteps::levels(prepared.light.color)) {
         plan->steps.emplace(prepared.light.color, prepared.light.strength, prepared.max_d2);
@@ -190,51 +186,49 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
     if (prune_ && prepared.max_d2 < 0) return;
     const Box box = region.intersect(reach(prepared));
     if (box.empty()) return;
-    const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
     // Counted locally: the buffer's byte stores could alias the caller's counters
     // and would keep the compiler from holding them in registers.
     RenderStats stats;
-    std::uint64_t steps = 0;
     const auto* plan = static_cast<const CourseSetup*>(light_plan);
-    const bool clear = plan && plan->clear;
-    const CourseShadowMap* map = plan && plan->map ? &*plan->map : nullptr;
-
-    const std::int64_t max_d2 = prune_ ? prepared.max_d2 : std::numeric_limits<std::int64_t>::max();
-    const auto white = [](Color c) { return c == kWhite; };
-    // One loop, instantiated for each way of finding rule 2's contribution at d^2.
-    const auto light_receivers = [&](auto&& contribution_at) {
-        for_each_receiver(obstacles_, acc, box, from, max_d2, prune_, white, stats,
-                          [&](int x, int y, std::int64_t d2, Color& sum) {
+    if (!prune_) {
+        // The reference path: every open pair walked.
+        const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
+        std::uint64_t steps = 0;
+        for_each_receiver(obstacles_, acc, box, from, std::numeric_limits<std::int64_t>::max(), false,
+                          [](Color) { return false; }, stats, [&](int x, int y, std::int64_t d2, Color& sum) {
             const PixelLocation to{x, y};
             bool lit;
             if (to.adjacent_to(from)) {
                 ++stats.adjacent;
                 lit = true;
-            } else if (clear) {
-                ++stats.clear_boxes;
-                lit = true;
             } else {
-                const Verdict verdict = map ? map->decide(to) : Verdict::unknown;
-                if (verdict == Verdict::unknown) {
-                    ++stats.walks;
-                    lit = course_visible(from, to, solid, &steps);
-                } else {
-                    ++stats.map_decided;
-                    lit = verdict == Verdict::lit;
-                }
-                if (!lit) ++stats.shadowed;
+                ++stats.walks;
+                lit = course_visible(from, to, solid, &steps);
             }
-            if (!lit) return;
-            sum = saturating_add(sum, contribution_at(d2));
+            if (!lit) {
+                ++stats.shadowed;
+                return;
+            }
+            ++stats.lit;
+            sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
         });
-    };
-    if (plan && plan->steps) {
-        FalloffSteps::Cursor cursor(*plan->steps);
-        light_receivers([&](std::int64_t d2) { return cursor.at(d2); });
-    } else {
-        light_receivers([&](std::int64_t d2) { return contribution(light.color, falloff(d2, light.strength)); });
+        stats.steps = steps;
+        add_counts(totals, stats);
+        return;
     }
-    stats.steps = steps;
+    // With pruning the plan's mask says which pixels are lit (plan_for builds one
+    // whenever the light reaches anything), and only those are visited.
+    if (plan == nullptr) return;
+    const auto add_runs = [&](auto&& contribution_at) {
+        accumulate_runs(plan->mask, box, from, prepared.max_d2, acc, stats,
+                        [&](std::int64_t d2, Color& sum) { sum = saturating_add(sum, contribution_at(d2)); });
+    };
+    if (plan->steps) {
+        FalloffSteps::Cursor cursor(*plan->steps);
+        add_runs([&](std::int64_t d2) { return cursor.at(d2); });
+    } else {
+        add_runs([&](std::int64_t d2) { return contribution(light.color, falloff(d2, light.strength)); });
+    }
     add_counts(totals, stats);
 }
 
@@ -285,8 +279,11 @@ void add_counts(RenderStats& a, const RenderStats& b) {
     a.walks += b.walks;
     a.steps += b.steps;
     a.shadowed += b.shadowed;
-    a.map_decided += b.map_decided;
-    a.map_cells += b.map_cells;
+    a.lit += b.lit;
+    a.sweep_steps += b.sweep_steps;
+    a.sweep_windows += b.sweep_windows;
+    a.sweep_runs += b.sweep_runs;
+    a.sweep_cells += b.sweep_cells;
 }
 
 }  // namespace raycaster::detail

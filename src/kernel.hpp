@@ -194,9 +194,10 @@ public:
     virtual void shade(const LightBuffer& buf, Box region, Image& out) const = 0;
 };
 
-// The course model (rules 1-9), bit for bit. With prune, pairs that cannot change
-// the result are skipped exactly: beyond the light's reach, already white, or
-// lit with no obstacle near their segment; without it every open pair is walked.
+// The course model (rules 1-9), bit for bit. With prune, the light's reach is cut
+// exactly (beyond it every contribution truncates to 0) and the visibility sweep
+// (visibility/sweep.hpp) decides which pixels within it are lit, walking only
+// what it cannot decide; without prune every open pair is walked.
 class CourseKernel final : public Kernel {
 public:
     CourseKernel(const Image& scene, const ObstacleMap& obstacles, bool prune)
@@ -272,5 +273,46 @@ void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box,
 
 // Adds b's counters into a (the timings and thread count are left alone).
 void add_counts(RenderStats& a, const RenderStats& b);
+
+// Visits the pixels of `box` that `mask` holds, row by row and run by run, calling
+// add(d2, cell) for each; counts pairs_considered, culled_by_radius (pairs beyond
+// max_d2), lit (pairs visited) and shadowed (the rest within max_d2) into stats.
+// The mask holds only pixels within max_d2; `Mask` is VisibilityMask (a template
+// so that this header need not include the sweep's).
+template <class Mask, class Cell, class Add>
+void accumulate_runs(const Mask& mask, Box box, PixelLocation from, std::int64_t max_d2, Buffer<Cell>& acc,
+                     RenderStats& stats, Add&& add) {
+    if (box.empty()) return;
+    const std::int64_t width = box.x1 - box.x0;
+    stats.pairs_considered += static_cast<std::uint64_t>(box.area());
+    std::uint64_t culled = 0, within = 0, lit = 0;
+    for (int y = box.y0; y < box.y1; ++y) {
+        const std::int64_t dy = y - from.y;
+        const std::int64_t left = max_d2 - dy * dy;
+        if (left < 0) {
+            culled += static_cast<std::uint64_t>(width);
+            continue;
+        }
+        const std::int64_t reach = integer_sqrt(left);
+        const int x0 = static_cast<int>(std::max<std::int64_t>(box.x0, from.x - reach));
+        const int x1 = static_cast<int>(std::min<std::int64_t>(box.x1, from.x + reach + 1));
+        const std::int64_t span = std::max(0, x1 - x0);
+        culled += static_cast<std::uint64_t>(width - span);
+        within += static_cast<std::uint64_t>(span);
+        if (span == 0) continue;
+        Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)
+        const std::int64_t dy2 = dy * dy;
+        mask.for_each_run(y, x0, x1, [&](int a, int b) {
+            lit += static_cast<std::uint64_t>(b - a);
+            for (int x = a; x < b; ++x) {
+                const std::int64_t dx = x - from.x;
+                add(dx * dx + dy2, cells[x - x0]);
+            }
+        });
+    }
+    stats.culled_by_radius += culled;
+    stats.lit += lit;
+    stats.shadowed += within - lit;
+}
 
 }  // namespace raycaster::detail

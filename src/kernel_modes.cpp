@@ -12,6 +12,7 @@
 #include "raycaster/walk.hpp"
 #include "visibility/exact.hpp"
 #include "visibility/fast.hpp"
+#include "visibility/sweep.hpp"
 
 namespace raycaster::detail {
 namespace {
@@ -23,21 +24,16 @@ struct Unblocked {
     bool visible(PixelLocation, VisibilityCounts&) const { return true; }
 };
 
-// The course's walk (walk.hpp), with the same exact shortcuts as CourseKernel:
-// adjacent pixels are lit, and a walk cannot be stopped when no obstacle lies within
-// one pixel of the box spanned by L and P. Decisions equal CourseKernel's bit for bit.
-class CourseVisibility {
+// The reference path without pruning: every pair decided on its own by the rule
+// itself, the course walk or the exact traversal.
+class EveryPair {
 public:
-    CourseVisibility(const ObstacleMap& obstacles, PixelLocation light, Box, bool prune)
-        : obstacles_(obstacles), light_(light), prune_(prune) {}
+    EveryPair(const ObstacleMap& obstacles, PixelLocation light, Visibility visibility)
+        : obstacles_(obstacles), light_(light), visibility_(visibility) {}
 
     bool visible(PixelLocation pixel, VisibilityCounts& counts) const {
+        if (visibility_ == Visibility::exact) return exact_visible(obstacles_, light_, pixel, counts);
         if (pixel.adjacent_to(light_)) return true;
-        if (prune_ && obstacles_.clear(Box{std::min(pixel.x, light_.x) - 1, std::min(pixel.y, light_.y) - 1,
-                                           std::max(pixel.x, light_.x) + 2, std::max(pixel.y, light_.y) + 2})) {
-            ++counts.shortcuts;
-            return true;
-        }
         ++counts.traversals;
         const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
         return course_visible(light_, pixel, solid, &counts.steps);
@@ -46,7 +42,7 @@ public:
 private:
     const ObstacleMap& obstacles_;
     PixelLocation light_;
-    bool prune_;
+    Visibility visibility_;
 };
 
 // Adding one light's share to a cell. Course shading truncates each light to 8 bits
@@ -153,7 +149,10 @@ struct ModesSetup final : LightSetup {
     LightPlan plan;
     std::optional<SamplePattern> pattern;  // sampled lights only
     std::optional<FastVisibility> fast;    // fast visibility over the whole reach, when obstacles exist
+    std::optional<VisibilityMask> mask;    // course or exact visibility over the whole reach, with pruning
 };
+
+SweepModel sweep_model(Visibility v) { return v == Visibility::exact ? SweepModel::exact : SweepModel::course; }
 
 std::int64_t far_d2(PixelLocation at, Box image) {
     const std::int64_t fx = std::max<std::int64_t>(at.x - image.x0, image.x1 - 1 - at.x);
@@ -258,7 +257,6 @@ void ModesKernel::light(const PreparedLight& light, Box region, LightBuffer& buf
 }
 
 std::unique_ptr<const LightSetup> ModesKernel::plan(const PreparedLight& light, RenderStats& stats) const {
-    (void)stats;
     auto setup = std::make_unique<ModesSetup>();
     setup->plan = light_plan(light);
     if (setup->plan.max_d2 < 0) return setup;
@@ -266,6 +264,11 @@ std::unique_ptr<const LightSetup> ModesKernel::plan(const PreparedLight& light, 
         setup->pattern.emplace(make_pattern(options_.samples, light.light.radius));
     } else if (options_.visibility == Visibility::fast && obstacles_.any()) {
         setup->fast.emplace(obstacles_, light.light.position, setup->plan.reach, options_.prune);
+    } else if (options_.prune && obstacles_.any()) {
+        SweepCounts counts;
+        setup->mask.emplace(sweep_visibility(obstacles_, light.light.position, setup->plan.reach, setup->plan.max_d2,
+                                             sweep_model(options_.visibility), counts));
+        add_sweep_counts(stats, counts);
     }
     return setup;
 }
@@ -302,12 +305,23 @@ void ModesKernel::light_cell(const PreparedLight& light, const LightSetup* setup
         light_point(light, p, Unblocked(obstacles_, from, box, options_.prune), box, acc, stats);
         return;
     }
+    const auto add = [&light](std::int64_t d2, Cell& sum) {
+        add_light(sum, light.light.color, std::exp(-static_cast<double>(d2) / light.light.strength));
+    };
     switch (options_.visibility) {
         case Visibility::course:
-            light_point(light, p, CourseVisibility(obstacles_, from, box, options_.prune), box, acc, stats);
-            return;
         case Visibility::exact:
-            light_point(light, p, ExactVisibility(obstacles_, from, box, options_.prune), box, acc, stats);
+            if (!options_.prune) {
+                light_point(light, p, EveryPair(obstacles_, from, options_.visibility), box, acc, stats);
+            } else if (shared && shared->mask) {
+                accumulate_runs(*shared->mask, box, from, p.max_d2, acc, stats, add);
+            } else {  // only this region's pixels
+                SweepCounts counts;
+                const VisibilityMask own =
+                    sweep_visibility(obstacles_, from, box, p.max_d2, sweep_model(options_.visibility), counts);
+                add_sweep_counts(stats, counts);
+                accumulate_runs(own, box, from, p.max_d2, acc, stats, add);
+            }
             return;
         case Visibility::fast:
             if (shared && shared->fast) {
@@ -332,6 +346,7 @@ void ModesKernel::light_point(const PreparedLight& prepared, const LightPlan& p,
             ++stats.shadowed;
             return;
         }
+        ++stats.lit;
         add_light(sum, light.color, std::exp(-static_cast<double>(d2) / light.strength));
     });
     stats.clear_boxes += counts.shortcuts;

@@ -17,8 +17,8 @@ NUMERIC = {
     "width", "height", "lights", "density", "obstacle_fraction", "strength", "threads", "column_chunk", "rep",
     "seconds",
     "pixels_per_second", "differing_fraction", "threads_started", "pairs_considered", "obstacle_pixels",
-    "culled_by_radius", "saturated", "adjacent", "clear_boxes", "map_decided", "walks", "steps", "shadowed",
-    "map_cells",
+    "culled_by_radius", "saturated", "adjacent", "clear_boxes", "lit", "walks", "steps", "shadowed",
+    "sweep_steps", "sweep_windows", "sweep_runs", "sweep_cells",
     "prepare_seconds", "light_seconds", "shade_seconds", "elements", "sum", "expected",
 }
 

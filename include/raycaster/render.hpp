@@ -68,20 +68,27 @@ struct RenderOptions {
 // What a render did, summed over all threads. Counts are of (pixel, light) pairs.
 struct RenderStats {
     std::uint64_t pairs_considered = 0;  // pairs inside the image and some light's region
-    std::uint64_t obstacle_pixels = 0;   // pairs skipped because the pixel is solid (within the cull)
-    std::uint64_t culled_by_radius = 0;  // pairs whose contribution truncates to 0 (solid or not:
-                                         // the cull is applied first, a row at a time)
-    std::uint64_t saturated = 0;         // pairs skipped because the pixel was already white
-    std::uint64_t adjacent = 0;          // pairs lit because P is within one pixel of L
-    std::uint64_t clear_boxes = 0;       // pairs lit because no obstacle lies between light and region
-    std::uint64_t map_decided = 0;       // pairs decided by the light's shadow map, without a walk
-    std::uint64_t walks = 0;             // course walks performed (the map's "unknown" fallbacks)
-    std::uint64_t steps = 0;             // steps taken by those walks
-    std::uint64_t shadowed = 0;          // pairs found in shadow (by map or walk)
-    std::uint64_t map_cells = 0;         // obstacle cells entered into shadow maps
+    std::uint64_t culled_by_radius = 0;  // pairs whose contribution truncates to 0 (solid or not)
+    std::uint64_t obstacle_pixels = 0;   // pairs skipped because the pixel is solid (walking paths only;
+                                         // the sweep lights solid pixels too, and they shade to black)
+    std::uint64_t saturated = 0;         // pairs skipped because the pixel was already white (sampled modes)
+    std::uint64_t adjacent = 0;          // pairs lit because P is within one pixel of L (walking paths)
+    std::uint64_t clear_boxes = 0;       // pairs lit because no obstacle lies between light and pixel
+                                         // (sampled modes)
+    std::uint64_t lit = 0;               // pairs that received the light
+    std::uint64_t shadowed = 0;          // pairs within the cull found in shadow (solid pixels included
+                                         // on the sweep's paths)
+    std::uint64_t walks = 0;             // segments walked cell by cell: the course walk where the sweep
+                                         // cannot decide (or every pair without pruning), exact traversals
+    std::uint64_t steps = 0;             // cells entered by those walks
+    std::uint64_t sweep_steps = 0;       // visibility sweep: octant columns or rows swept
+    std::uint64_t sweep_windows = 0;     // lit windows visited, summed over the steps
+    std::uint64_t sweep_runs = 0;        // lit runs emitted
+    std::uint64_t sweep_cells = 0;       // solid cells that cut a window
     int threads = 0;                     // threads the engine started (0 for sequential)
     double prepare_seconds = 0;          // building the obstacle tables
-    double light_seconds = 0;            // accumulating light (and, for the parallel engines, shading)
+    double light_seconds = 0;            // visibility and accumulating light (and, for the parallel
+                                         // engines, shading)
     double shade_seconds = 0;            // the final shading pass (0 for the parallel engines: their
                                          // threads shade as they go)
 };

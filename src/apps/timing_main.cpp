@@ -95,8 +95,9 @@ double seconds_of(F&& f) {
 const std::vector<std::string> kSweepColumns = {
     "sweep", "scene", "renderer", "engine", "width", "height", "lights", "layout", "density", "obstacle_fraction",
     "strength", "threads", "column_chunk", "rep", "seconds", "pixels_per_second", "differing_fraction", "threads_started",
-    "pairs_considered", "obstacle_pixels", "culled_by_radius", "saturated", "adjacent", "clear_boxes", "map_decided",
-    "walks", "steps", "shadowed", "map_cells", "prepare_seconds", "light_seconds", "shade_seconds", "seed"};
+    "pairs_considered", "obstacle_pixels", "culled_by_radius", "saturated", "adjacent", "clear_boxes", "lit",
+    "walks", "steps", "shadowed", "sweep_steps", "sweep_windows", "sweep_runs", "sweep_cells", "prepare_seconds",
+    "light_seconds", "shade_seconds", "seed"};
 
 // One thing to time on a configuration: a library engine or a peer.
 struct Measured {
@@ -143,26 +144,6 @@ Outcome render_once(const Measured& m, const Image& scene, const std::vector<Lig
     return o;
 }
 
-// The counters that only some versions of the library keep (the shadow map's),
-// read when RenderStats has them and left empty otherwise, so that the harness
-// builds against any version of the kernel.
-template <class Stats>
-std::string map_decided_of(const Stats& s) {
-    if constexpr (requires { s.map_decided; }) {
-        return std::to_string(s.map_decided);
-    } else {
-        return "";
-    }
-}
-template <class Stats>
-std::string map_cells_of(const Stats& s) {
-    if constexpr (requires { s.map_cells; }) {
-        return std::to_string(s.map_cells);
-    } else {
-        return "";
-    }
-}
-
 std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double fraction, const Measured& m,
                                 int rep, const Outcome& o, double differing, std::uint64_t seed) {
     const double pixels = static_cast<double>(scene.width()) * static_cast<double>(scene.height());
@@ -190,15 +171,13 @@ std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double
             for (const std::uint64_t v : values) r.push_back(std::to_string(v));
         };
         counts({static_cast<std::uint64_t>(s.threads), s.pairs_considered, s.obstacle_pixels, s.culled_by_radius,
-                s.saturated, s.adjacent, s.clear_boxes});
-        r.push_back(map_decided_of(s));
-        counts({s.walks, s.steps, s.shadowed});
-        r.push_back(map_cells_of(s));
+                s.saturated, s.adjacent, s.clear_boxes, s.lit, s.walks, s.steps, s.shadowed, s.sweep_steps,
+                s.sweep_windows, s.sweep_runs, s.sweep_cells});
         r.push_back(csv_number(s.prepare_seconds));
         r.push_back(csv_number(s.light_seconds));
         r.push_back(csv_number(s.shade_seconds));
     } else {
-        r.insert(r.end(), 15, "");  // a peer outside the library has no counters
+        r.insert(r.end(), 18, "");  // a peer outside the library has no counters
     }
     r.push_back(c.scene_file.empty() ? std::to_string(seed) : "");
     return r;

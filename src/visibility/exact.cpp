@@ -78,16 +78,5 @@ bool exact_visible(const ObstacleMap& obstacles, PixelLocation light, PixelLocat
     return exact_segment_clear(obstacles, a, b, 2, light, counts);
 }
 
-bool ExactVisibility::visible(PixelLocation pixel, VisibilityCounts& counts) const {
-    if (prune_) {
-        const Box span{std::min(pixel.x, light_.x), std::min(pixel.y, light_.y), std::max(pixel.x, light_.x) + 1,
-                       std::max(pixel.y, light_.y) + 1};
-        if (obstacles_.clear(span)) {
-            ++counts.shortcuts;
-            return true;
-        }
-    }
-    return exact_visible(obstacles_, light_, pixel, counts);
-}
 
 }  // namespace raycaster::detail

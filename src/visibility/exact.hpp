@@ -7,10 +7,9 @@
 // (the segment P->L crosses the same cells as L->P). No floating point decides
 // visibility here.
 //
-// The strategies in src/visibility/ share one shape: constructed once per (light,
-// box of pixels) from the obstacle map, then asked `visible(pixel, counts)` for
-// pixels of that box. ExactVisibility also decides segments between arbitrary
-// sub-pixel points, which the sampled modes use.
+// This is the rule, pair by pair: the reference that the visibility sweep
+// (sweep.hpp) is tested against and the unpruned path, and the sampled modes'
+// test for segments between arbitrary sub-pixel points.
 #pragma once
 
 #include <cstdint>
@@ -47,22 +46,5 @@ bool exact_segment_clear(const ObstacleMap& obstacles, SubPoint a, SubPoint b, s
 // The centre-to-centre rule for one pair. Pixels need not be inside the image.
 bool exact_visible(const ObstacleMap& obstacles, PixelLocation light, PixelLocation pixel, VisibilityCounts& counts);
 
-// The strategy object. `prune` allows the shortcut: when no obstacle lies in the
-// box spanned by the two pixels, the segment (which lies inside that box) is clear.
-class ExactVisibility {
-public:
-    // `box` is unused (every pair is decided on its own) but part of the shared shape.
-    ExactVisibility(const ObstacleMap& obstacles, PixelLocation light, Box box, bool prune)
-        : obstacles_(obstacles), light_(light), prune_(prune) {
-        (void)box;
-    }
-
-    bool visible(PixelLocation pixel, VisibilityCounts& counts) const;
-
-private:
-    const ObstacleMap& obstacles_;
-    PixelLocation light_;
-    bool prune_;
-};
 
 }  // namespace raycaster::detail

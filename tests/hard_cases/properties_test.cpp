@@ -160,10 +160,12 @@ TEST(Structure, NoVisibilityWorkWithoutObstaclesNoSamplingWithoutSamples) {
     const std::vector<Light> point = {hard::light_at(3, 4, kWhite, 80)};
     RenderStats one, sampled;
     render(walled, point, mode(Visibility::exact, Shading::precise), &one);
-    EXPECT_GT(one.walks, 0u);
-    EXPECT_LE(one.walks, one.pairs_considered) << "one traversal per pair at most";
+    EXPECT_EQ(one.walks, 0u) << "the sweep decides every pair without a traversal";
+    EXPECT_GT(one.sweep_cells, 0u) << "the wall cut the sweep's windows";
+    EXPECT_GT(one.shadowed, 0u);
     render(walled, point, mode(Visibility::exact, Shading::precise, 3), &sampled);
-    EXPECT_GT(sampled.walks, 4 * one.walks) << "9 samples per pair";
+    EXPECT_GT(sampled.walks, 9 * (sampled.pairs_considered - sampled.clear_boxes) / 2)
+        << "9 samples per pair not cleared by the box test";
 }
 
 // Fast visibility, by hand. From L = (0, 0) to P = (4, 2) the centre line meets

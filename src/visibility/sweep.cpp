@@ -1,0 +1,301 @@
+#include "visibility/sweep.hpp"
+
+#include <algorithm>
+
+#include "raycaster/walk.hpp"
+
+namespace raycaster::detail {
+
+VisibilityMask::VisibilityMask(Box box) : box_(box.empty() ? Box{} : box) {
+    if (box_.empty()) return;
+    row_bits_ = (static_cast<std::size_t>(box_.x1 - box_.x0) + 63) / 64 * 64;
+    words_.assign(row_bits_ / 64 * static_cast<std::size_t>(box_.y1 - box_.y0), 0);
+}
+
+void VisibilityMask::set_run(int y, int x0, int x1) {
+    if (x0 >= x1) return;
+    std::uint64_t* row = words_.data() + static_cast<std::size_t>(y - box_.y0) * (row_bits_ >> 6);
+    const auto a = static_cast<std::size_t>(x0 - box_.x0), b = static_cast<std::size_t>(x1 - box_.x0);  // [a, b)
+    const std::size_t wa = a >> 6, wb = (b - 1) >> 6;
+    const std::uint64_t first = ~std::uint64_t{0} << (a & 63);
+    const std::uint64_t last = ~std::uint64_t{0} >> (63 - ((b - 1) & 63));
+    if (wa == wb) {
+        row[wa] |= first & last;
+        return;
+    }
+    row[wa] |= first;
+    for (std::size_t w = wa + 1; w < wb; ++w) row[w] = ~std::uint64_t{0};
+    row[wb] |= last;
+}
+
+std::uint64_t VisibilityMask::count(Box region) const {
+    const Box r = region.intersect(box_);
+    std::uint64_t n = 0;
+    for (int y = r.y0; y < r.y1; ++y) {
+        for_each_run(y, r.x0, r.x1, [&](int a, int b) { n += static_cast<std::uint64_t>(b - a); });
+    }
+    return n;
+}
+
+namespace {
+
+// A slope n / d with d > 0. Numerators and denominators stay below a few times the
+// image size, so products of two fit in 64 bits with room to spare.
+struct Slope {
+    std::int64_t n = 0;
+    std::int64_t d = 1;
+};
+bool operator<(Slope a, Slope b) { return a.n * b.d < b.n * a.d; }
+bool operator<=(Slope a, Slope b) { return a.n * b.d <= b.n * a.d; }
+
+// The closed range of lit slopes [lo, hi]; lo == hi is a ray between two cells that
+// touch at a corner.
+struct Window {
+    Slope lo;
+    Slope hi;
+};
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b; }            // a >= 0, b > 0
+std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return (a + b - 1) / b; }   // a >= 0, b > 0
+
+// One octant: local (i, j) is the pixel at major distance i and minor distance j.
+struct Octant {
+    int sx = 1, sy = 1;      // the quadrant's directions
+    bool transposed = false; // the major axis is y
+    bool owns_axis = false;  // emits j = 0 (the light's row or column)
+    bool owns_diagonal = false;  // emits j = i
+
+    int x(PixelLocation l, std::int64_t i, std::int64_t j) const {
+        return l.x + sx * static_cast<int>(transposed ? j : i);
+    }
+    int y(PixelLocation l, std::int64_t i, std::int64_t j) const {
+        return l.y + sy * static_cast<int>(transposed ? i : j);
+    }
+};
+
+// The blocked open interval of local cell (c, k), c >= 1.
+Window blocked(SweepModel model, std::int64_t c, std::int64_t k) {
+    if (model == SweepModel::course) return {{k, c + 1}, {k + 1, c}};
+    return {{2 * k - 1, 2 * c + 1}, {2 * k + 1, 2 * c - 1}};
+}
+
+class OctantSweep {
+public:
+    OctantSweep(const ObstacleMap& obstacles, PixelLocation light, const Octant& octant, SweepModel model,
+                std::int64_t max_d2, Box targets, VisibilityMask& mask, SweepCounts& counts)
+        : obstacles_(obstacles), light_(light), o_(octant), model_(model), max_d2_(max_d2), mask_(mask),
+          counts_(counts) {
+        // The targets' extent in local coordinates: i in [i_lo, i_hi], j in [j_lo, j_hi].
+        const auto range = [](int lo, int hi, int at, int s, std::int64_t& a, std::int64_t& b) {
+            // scene coordinates [lo, hi) seen from `at` in direction s
+            if (s > 0) a = lo - at, b = hi - 1 - at;
+            else a = at - (hi - 1), b = at - lo;
+        };
+        if (o_.transposed) {
+            range(targets.y0, targets.y1, light.y, o_.sy, i_lo_, i_hi_);
+            range(targets.x0, targets.x1, light.x, o_.sx, j_lo_, j_hi_);
+        } else {
+            range(targets.x0, targets.x1, light.x, o_.sx, i_lo_, i_hi_);
+            range(targets.y0, targets.y1, light.y, o_.sy, j_lo_, j_hi_);
+        }
+        j_lo_ = std::max(j_lo_, std::int64_t{o_.owns_axis ? 0 : 1});
+        if (model_ == SweepModel::course) axis_open_ = o_.owns_axis;
+    }
+
+    void run() {
+        const std::int64_t lag = model_ == SweepModel::course ? 2 : 1;
+        const std::int64_t reach = integer_sqrt(max_d2_);
+        const std::int64_t last = std::min(reach, i_hi_);
+        if (j_hi_ < j_lo_) return;  // the targets lie beside this octant
+        windows_.push_back({{0, 1}, {1, 1}});
+        for (std::int64_t i = 1; i <= last; ++i) {
+            if (i - lag >= 1) cut(i - lag);
+            if (model_ == SweepModel::course && i >= 2) {
+                // The side cells of the diagonal's corner (i - 1, i - 1).
+                diagonal_sides_ = diagonal_sides_ || solid(i - 2, i - 1) || solid(i - 1, i - 2);
+            }
+            // Nothing left to light (far steps walk even what the windows shade).
+            if (windows_.empty() && !axis_open_ && last <= kDriftFree) break;
+            ++counts_.steps;
+            // The pixels of step i that may be emitted: within the targets, the
+            // octant and the light's reach.
+            const std::int64_t j_cap = std::min({j_hi_, integer_sqrt(max_d2_ - i * i), i});
+            const bool emit = i >= i_lo_;
+            if (axis_open_ && emit && j_lo_ == 0 && j_cap >= 0) emit_run(i, 0, 0);
+            std::size_t kept = 0;
+            for (const Window& w : windows_) {
+                const std::int64_t a = ceil_div(w.lo.n * i, w.lo.d);
+                if (a > j_cap) continue;  // beyond the targets or the reach, now and for every later step
+                windows_[kept++] = w;
+                ++counts_.windows;
+                if (emit) emit_window(i, w, a, floor_div(w.hi.n * i, w.hi.d), j_cap);
+            }
+            windows_.resize(kept);
+            if (emit && model_ == SweepModel::course && i > kDriftFree) walk_uncertain(i, j_cap);
+        }
+    }
+
+private:
+    // Beyond this major distance the course walk's own error (it nudges 2e-8 off
+    // each boundary it starts from, and those nudges add up along the way: at most
+    // 4e-8 per unit of distance) may exceed the gap of 1 / i between a ray and a
+    // lattice point it does not pass through, so pixels the sweep cannot certify
+    // (near a window's end, or in shadow) are walked. Below it only rays exactly
+    // through a lattice corner can differ (see emit_window).
+    static constexpr std::int64_t kDriftFree = 3535;
+
+    // Pixels j in [a, b] (the window's own, a = ceil(lo i), b = floor(hi i)) of step i.
+    void emit_window(std::int64_t i, const Window& w, std::int64_t a, std::int64_t b, std::int64_t j_cap) {
+        const std::int64_t j_floor = model_ == SweepModel::course ? std::max<std::int64_t>(j_lo_, 1) : j_lo_;
+        const std::int64_t j_top = o_.owns_diagonal ? j_cap : std::min(j_cap, i - 1);
+        if (model_ == SweepModel::exact) {
+            const std::int64_t j0 = std::max(a, j_floor), j1 = std::min(b, j_top);
+            if (j0 <= j1) emit_run(i, j0, j1);
+            return;
+        }
+        // The course. A ray whose slope equals a window's end passes exactly through
+        // the corner of the solid cell that made that end (0 and 1, the octant's own
+        // ends, are the axis and the diagonal, decided below): the walk passes such
+        // a corner diagonally or, once its error has grown past its 8e-8 corner
+        // tolerance, on either side, so only the walk can tell.
+        const bool on_lo = w.lo.n * i == a * w.lo.d;
+        const bool on_hi = w.hi.n * i == b * w.hi.d;
+        if (i > kDriftFree) {  // certain: a pixel or more inside the ends; walk_uncertain does the rest
+            const std::int64_t j0 = std::max(a + 1, j_floor), j1 = std::min({b - 1, j_top, i - 1});
+            if (j0 <= j1) emit_run(i, j0, j1);
+            return;
+        }
+        std::int64_t j0 = std::max(a, j_floor), j1 = std::min({b, j_top, i - 1});
+        if (on_lo && j0 == a && a <= j1) walk(i, a), ++j0;
+        if (on_hi && j1 == b && b >= j0) walk(i, b), --j1;
+        if (j0 <= j1) emit_run(i, j0, j1);
+        // The diagonal: a ray through every corner (k, k), whose side cells are
+        // (k - 1, k) and (k, k - 1), some of them beyond what the windows hold.
+        if (o_.owns_diagonal && b == i && i <= j_cap && i >= j_floor) {
+            if (diagonal_sides_) walk(i, i);
+            else emit_run(i, i, i);
+        }
+    }
+
+    // Far steps of the course: walks every pixel of step i that no window holds
+    // at least one pixel inside its ends.
+    void walk_uncertain(std::int64_t i, std::int64_t j_cap) {
+        const std::int64_t j_floor = std::max<std::int64_t>(j_lo_, 1);
+        const std::int64_t j_top = o_.owns_diagonal ? j_cap : std::min(j_cap, i - 1);
+        std::int64_t j = j_floor;
+        for (const Window& w : windows_) {
+            const std::int64_t a = ceil_div(w.lo.n * i, w.lo.d) + 1;
+            const std::int64_t b = std::min(floor_div(w.hi.n * i, w.hi.d) - 1, i - 1);
+            if (a > b) continue;
+            for (; j < a && j <= j_top; ++j) walk(i, j);
+            j = std::max(j, b + 1);
+        }
+        for (; j <= j_top; ++j) walk(i, j);
+    }
+
+    void walk(std::int64_t i, std::int64_t j) {
+        ++counts_.walks;
+        const PixelLocation p{o_.x(light_, i, j), o_.y(light_, i, j)};
+        const auto is_solid = [this](int x, int y) { return obstacles_.solid(x, y); };
+        if (course_visible(light_, p, is_solid, &counts_.walk_steps)) mask_.set(p.x, p.y);
+    }
+
+    bool solid(std::int64_t c, std::int64_t k) const {
+        return obstacles_.solid(o_.x(light_, c, k), o_.y(light_, c, k));
+    }
+
+    void emit_run(std::int64_t i, std::int64_t j0, std::int64_t j1) {
+        ++counts_.runs;
+        if (o_.transposed) {
+            const int y = o_.y(light_, i, j0);
+            const int xa = o_.x(light_, i, j0), xb = o_.x(light_, i, j1);
+            mask_.set_run(y, std::min(xa, xb), std::max(xa, xb) + 1);
+        } else {
+            const int x = o_.x(light_, i, j0);
+            for (std::int64_t j = j0; j <= j1; ++j) mask_.set(x, o_.y(light_, i, j));
+        }
+    }
+
+    // Removes from the windows the slopes blocked by the solid cells of step c.
+    void cut(std::int64_t c) {
+        if (axis_open_ && solid(c, 0)) axis_open_ = false;
+        next_.clear();
+        for (const Window& w : windows_) {
+            // Candidate cells: k with k / (c + 1) < hi and (k + 1) / c > lo for the
+            // course, widened by one for exact's half-cell offsets; each is then
+            // tested exactly.
+            const std::int64_t k0 = std::max<std::int64_t>(0, floor_div(w.lo.n * c, w.lo.d) - 1);
+            const std::int64_t k1 = ceil_div(w.hi.n * (c + 1), w.hi.d) + 1;
+            Slope from = w.lo;
+            bool open = true;
+            for (std::int64_t k = k0; k <= k1 && open; ++k) {
+                const Window cell = blocked(model_, c, k);
+                if (!(cell.lo < w.hi)) break;     // this and every later cell lies above the window
+                if (!(from < cell.hi)) continue;  // below what is left of the window
+                if (!solid(c, k)) continue;
+                ++counts_.cells;
+                if (from <= cell.lo) keep({from, cell.lo});
+                from = cell.hi;
+                open = from <= w.hi;
+            }
+            if (open) keep({from, w.hi});
+        }
+        windows_.swap(next_);
+    }
+
+    void keep(Window w) {
+        // The course's windows emit j >= 1 only: one that holds nothing but slope 0
+        // can never emit again.
+        if (model_ == SweepModel::course && w.hi.n == 0) return;
+        next_.push_back(w);
+    }
+
+    const ObstacleMap& obstacles_;
+    PixelLocation light_;
+    Octant o_;
+    SweepModel model_;
+    std::int64_t max_d2_;
+    VisibilityMask& mask_;
+    SweepCounts& counts_;
+    std::int64_t i_lo_ = 0, i_hi_ = 0, j_lo_ = 0, j_hi_ = 0;
+    bool axis_open_ = false;  // course: no solid cell yet on the light's row or column (this octant's side)
+    bool diagonal_sides_ = false;  // course: a side cell of a diagonal corner so far is solid
+    std::vector<Window> windows_, next_;
+};
+
+}  // namespace
+
+void add_sweep_counts(RenderStats& stats, const SweepCounts& counts) {
+    stats.sweep_steps += counts.steps;
+    stats.sweep_windows += counts.windows;
+    stats.sweep_runs += counts.runs;
+    stats.sweep_cells += counts.cells;
+    stats.walks += counts.walks;
+    stats.steps += counts.walk_steps;
+}
+
+VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets,
+                                std::int64_t max_d2, SweepModel model, SweepCounts& counts) {
+    VisibilityMask mask(targets.intersect(obstacles.bounds()));
+    const Box box = mask.box();
+    if (box.empty() || max_d2 < 0) return mask;
+    // The light's own pixel (no octant holds it) is always reached.
+    if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) mask.set(light.x, light.y);
+    // Eight octants. The light's row belongs to the octants going down (sy = 1),
+    // its column to those going right (sx = 1), the diagonals to the x-major ones.
+    for (int sy : {1, -1}) {
+        for (int sx : {1, -1}) {
+            for (bool transposed : {false, true}) {
+                const Octant octant{.sx = sx,
+                                    .sy = sy,
+                                    .transposed = transposed,
+                                    .owns_axis = transposed ? sx > 0 : sy > 0,
+                                    .owns_diagonal = !transposed};
+                OctantSweep(obstacles, light, octant, model, max_d2, box, mask, counts).run();
+            }
+        }
+    }
+    return mask;
+}
+
+}  // namespace raycaster::detail

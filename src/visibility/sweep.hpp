@@ -1,0 +1,143 @@
+// Visibility as one integer sweep per light: which pixels a light reaches, under
+// the course's walk or under exact visibility, decided without a single walk.
+//
+// Both models are lattice problems about one fixed origin. Mirror the scene so
+// that a pixel P lies at (u, v) from the light with u, v >= 0, and call the
+// larger of the two the major distance i and the other the minor j (an octant:
+// the major axis is x or y). Cell (c, k) in these local coordinates is the scene
+// cell at major distance c and minor distance k, and a ray to P has slope
+// s = j / i in [0, 1].
+//
+//   Course walk (walk.hpp, rule 8). The walk starts at L's cell corner and runs
+//   parallel to the centre-to-centre line: in local coordinates along the segment
+//   from (0, 0) to the lattice point (u, v) (for a negative direction the course
+//   tests the cell on the far side of each boundary, which is the same as moving
+//   the origin to the cell's other corner). It tests the cells whose interior
+//   that segment crosses, in order, and stops on entering P's 3 x 3 block, which
+//   happens at major coordinate i - 1. So an obstacle at (c, k) blocks P exactly
+//   when c <= i - 2 and the open slope interval (k / (c + 1), (k + 1) / c)
+//   contains s. L's own cell is never tested; the light's row and column (s = 0,
+//   where the segment runs along cell edges) are the straight run of cells
+//   between L and P's block, tested directly. Where the segment passes exactly
+//   through a lattice corner, the walk goes diagonally (its 8 * epsilon corner
+//   tolerance): a slope equal to an interval's end is not blocked, and two cells
+//   that touch at a corner leave a zero-width window between them.
+//
+//   Exact visibility (exact.hpp). The open segment between the centres crosses
+//   no obstacle interior: in local coordinates around L's centre, cell (c, k)
+//   covers [c - 1/2, c + 1/2] x [k - 1/2, k + 1/2] and blocks the open slope
+//   interval ((2k - 1) / (2c + 1), (2k + 1) / (2c - 1)), for every c <= i - 1.
+//
+// So per octant the sweep walks outward one major step at a time, keeping the
+// slopes that are still lit as a sorted list of closed windows [lo, hi] between
+// rationals with small integers. At step i it emits, for each window, the pixels
+// j with lo <= j / i <= hi (compared by cross-multiplication, in 64-bit integers),
+// and then cuts out of the windows the intervals of the solid cells of the column
+// that the next step must see (a lag of two steps for the course, one for exact).
+// Only the cells a window can see are read. The sweep stops when no window is
+// left or the light's reach ends. No floating point and no division decides
+// anything; cost is one step per emitted run plus one per solid cell that a
+// window reaches.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "kernel.hpp"
+#include "raycaster/light.hpp"
+
+namespace raycaster::detail {
+
+enum class SweepModel : std::uint8_t {
+    course,  // the course walk, bit for bit
+    exact,   // the open segment between pixel centres
+};
+
+// What one sweep did, for RenderStats.
+struct SweepCounts {
+    std::uint64_t steps = 0;    // octant steps swept (one column or row of one octant)
+    std::uint64_t windows = 0;  // windows visited, summed over the steps
+    std::uint64_t runs = 0;     // lit runs emitted
+    std::uint64_t cells = 0;    // solid cells that cut a window
+    std::uint64_t walks = 0;    // course walks for the pixels the sweep cannot decide
+    std::uint64_t walk_steps = 0;  // steps taken by those walks
+};
+
+// One bit per pixel of a box, row-major: which pixels a light reaches.
+class VisibilityMask {
+public:
+    VisibilityMask() = default;
+    explicit VisibilityMask(Box box);
+
+    Box box() const { return box_; }
+    bool test(int x, int y) const {
+        const std::size_t bit = bit_index(x, y);
+        return ((words_[bit >> 6] >> (bit & 63)) & 1u) != 0;
+    }
+    void set(int x, int y) {
+        const std::size_t bit = bit_index(x, y);
+        words_[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+    }
+    // Sets pixels [x0, x1) of row y (inside the box).
+    void set_run(int y, int x0, int x1);
+
+    // Calls fn(x0, x1) for each maximal run [x0, x1) of set pixels of row y
+    // within [from, to) (clipped to the box), left to right.
+    template <class Fn>
+    void for_each_run(int y, int from, int to, Fn&& fn) const;
+
+    // Set pixels of `region` (clipped to the box).
+    std::uint64_t count(Box region) const;
+
+private:
+    std::size_t bit_index(int x, int y) const {
+        return static_cast<std::size_t>(y - box_.y0) * row_bits_ + static_cast<std::size_t>(x - box_.x0);
+    }
+
+    Box box_;
+    std::size_t row_bits_ = 0;  // bits per row, a multiple of 64
+    std::vector<std::uint64_t> words_;
+};
+
+// The pixels of `targets` (clipped to the image) within squared distance max_d2
+// (>= 0) of `light` that `light` reaches under `model`: set in the returned mask,
+// whose box is `targets` clipped to the image. Pixels within one pixel of the light
+// are always reached; solid pixels may be set too (they shade to black whatever
+// they receive). Reads obstacles only inside the box spanned by the light and the
+// targets, grown by one pixel. Precondition: `light` lies in the image.
+VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets,
+                                std::int64_t max_d2, SweepModel model, SweepCounts& counts);
+
+// Adds what a sweep did to a render's statistics.
+void add_sweep_counts(RenderStats& stats, const SweepCounts& counts);
+
+template <class Fn>
+void VisibilityMask::for_each_run(int y, int from, int to, Fn&& fn) const {
+    const int lo = std::max(from, box_.x0) - box_.x0;
+    const int hi = std::min(to, box_.x1) - box_.x0;
+    if (lo >= hi || y < box_.y0 || y >= box_.y1) return;
+    const std::uint64_t* row = words_.data() + static_cast<std::size_t>(y - box_.y0) * (row_bits_ >> 6);
+    int x = lo;
+    while (x < hi) {
+        // The next set bit at or after x.
+        std::size_t w = static_cast<std::size_t>(x) >> 6;
+        std::uint64_t bits = row[w] & (~std::uint64_t{0} << (x & 63));
+        while (bits == 0) {
+            if (static_cast<int>((++w) << 6) >= hi) return;
+            bits = row[w];
+        }
+        const int start = static_cast<int>(w << 6) + __builtin_ctzll(bits);
+        if (start >= hi) return;
+        // The next clear bit after start.
+        bits = ~row[w] & (~std::uint64_t{0} << (start & 63));
+        while (bits == 0) {
+            if (static_cast<int>((++w) << 6) >= hi) break;
+            bits = ~row[w];
+        }
+        const int end = bits == 0 ? hi : std::min(hi, static_cast<int>(w << 6) + __builtin_ctzll(bits));
+        fn(box_.x0 + start, box_.x0 + end);
+        x = end;
+    }
+}
+
+}  // namespace raycaster::detail
