@@ -143,7 +143,7 @@ namespace {
 // With pruning, the sweep decides which pixels the light reaches; a light over many
 // pixels also reads its contribution from steps instead of exp().
 struct CourseSetup final : LightSetup {
-    VisibilityMask mask;
+    LitPixels lit;
     std::optional<FalloffSteps> steps;
 };
 
@@ -159,7 +159,7 @@ std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& pr
     if (!prune_ || prepared.max_d2 < 0 || receivers.empty()) return nullptr;
     auto plan = std::make_unique<CourseSetup>();
     SweepCounts counts;
-    plan->mask = sweep_visibility(obstacles_, prepared.light.position, receivers, prepared.max_d2,
+    plan->lit = sweep_visibility(obstacles_, prepared.light.position, receivers, prepared.max_d2,
                                   SweepModel::course, counts);
     add_sweep_counts(stats, counts);
     if (prepared.light.strength <= FalloffSteps::kMaxStrength &&
@@ -216,11 +216,11 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
         add_counts(totals, stats);
         return;
     }
-    // With pruning the plan's mask says which pixels are lit (plan_for builds one
+    // With pruning the plan's masks say which pixels are lit (plan_for builds one
     // whenever the light reaches anything), and only those are visited.
     if (plan == nullptr) return;
     const auto add_runs = [&](auto&& contribution_at) {
-        accumulate_runs(plan->mask, box, from, prepared.max_d2, acc, stats,
+        accumulate_runs(plan->lit, box, from, prepared.max_d2, acc, stats,
                         [&](std::int64_t d2, Color& sum) { sum = saturating_add(sum, contribution_at(d2)); });
     };
     if (plan->steps) {

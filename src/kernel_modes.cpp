@@ -149,7 +149,7 @@ struct ModesSetup final : LightSetup {
     LightPlan plan;
     std::optional<SamplePattern> pattern;  // sampled lights only
     std::optional<FastVisibility> fast;    // fast visibility over the whole reach, when obstacles exist
-    std::optional<VisibilityMask> mask;    // course or exact visibility over the whole reach, with pruning
+    std::optional<LitPixels> lit;        // course or exact visibility over the whole reach, with pruning
 };
 
 SweepModel sweep_model(Visibility v) { return v == Visibility::exact ? SweepModel::exact : SweepModel::course; }
@@ -266,7 +266,7 @@ std::unique_ptr<const LightSetup> ModesKernel::plan(const PreparedLight& light, 
         setup->fast.emplace(obstacles_, light.light.position, setup->plan.reach, options_.prune);
     } else if (options_.prune && obstacles_.any()) {
         SweepCounts counts;
-        setup->mask.emplace(sweep_visibility(obstacles_, light.light.position, setup->plan.reach, setup->plan.max_d2,
+        setup->lit.emplace(sweep_visibility(obstacles_, light.light.position, setup->plan.reach, setup->plan.max_d2,
                                              sweep_model(options_.visibility), counts));
         add_sweep_counts(stats, counts);
     }
@@ -313,11 +313,11 @@ void ModesKernel::light_cell(const PreparedLight& light, const LightSetup* setup
         case Visibility::exact:
             if (!options_.prune) {
                 light_point(light, p, EveryPair(obstacles_, from, options_.visibility), box, acc, stats);
-            } else if (shared && shared->mask) {
-                accumulate_runs(*shared->mask, box, from, p.max_d2, acc, stats, add);
+            } else if (shared && shared->lit) {
+                accumulate_runs(*shared->lit, box, from, p.max_d2, acc, stats, add);
             } else {  // only this region's pixels
                 SweepCounts counts;
-                const VisibilityMask own =
+                const LitPixels own =
                     sweep_visibility(obstacles_, from, box, p.max_d2, sweep_model(options_.visibility), counts);
                 add_sweep_counts(stats, counts);
                 accumulate_runs(own, box, from, p.max_d2, acc, stats, add);

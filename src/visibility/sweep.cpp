@@ -1,6 +1,7 @@
 #include "visibility/sweep.hpp"
 
 #include <algorithm>
+#include <numeric>
 
 #include "raycaster/walk.hpp"
 
@@ -82,8 +83,8 @@ Window blocked(SweepModel model, std::int64_t c, std::int64_t k) {
 class OctantSweep {
 public:
     OctantSweep(const ObstacleMap& obstacles, PixelLocation light, const Octant& octant, SweepModel model,
-                std::int64_t max_d2, Box targets, VisibilityMask& mask, SweepCounts& counts)
-        : obstacles_(obstacles), light_(light), o_(octant), model_(model), max_d2_(max_d2), mask_(mask),
+                std::int64_t max_d2, Box targets, LitPixels& lit, SweepCounts& counts)
+        : obstacles_(obstacles), light_(light), o_(octant), model_(model), max_d2_(max_d2), lit_(lit),
           counts_(counts) {
         // The targets' extent in local coordinates: i in [i_lo, i_hi], j in [j_lo, j_hi].
         const auto range = [](int lo, int hi, int at, int s, std::int64_t& a, std::int64_t& b) {
@@ -110,10 +111,6 @@ public:
         windows_.push_back({{0, 1}, {1, 1}});
         for (std::int64_t i = 1; i <= last; ++i) {
             if (i - lag >= 1) cut(i - lag);
-            if (model_ == SweepModel::course && i >= 2) {
-                // The side cells of the diagonal's corner (i - 1, i - 1).
-                diagonal_sides_ = diagonal_sides_ || solid(i - 2, i - 1) || solid(i - 1, i - 2);
-            }
             // Nothing left to light (far steps walk even what the windows shade).
             if (windows_.empty() && !axis_open_ && last <= kDriftFree) break;
             ++counts_.steps;
@@ -155,9 +152,15 @@ private:
         }
         // The course. A ray whose slope equals a window's end passes exactly through
         // the corner of the solid cell that made that end (0 and 1, the octant's own
-        // ends, are the axis and the diagonal, decided below): the walk passes such
-        // a corner diagonally or, once its error has grown past its 8e-8 corner
-        // tolerance, on either side, so only the walk can tell.
+        // ends, are the axis and the diagonal). The walk passes a corner diagonally
+        // when it arrives within its 8e-8 corner tolerance, which then puts it back
+        // on the line exactly. In between, each boundary it leaves in the major
+        // direction right after another one moves it 2e-8 * slope off the line
+        // (each of its nudges), and in the minor direction it never crosses two in a
+        // row: so from corner to corner it drifts at most 2e-8 * (j / g), g =
+        // gcd(i, j), and with j / g <= 3 it passes every corner diagonally, as the
+        // window's closed end says. Otherwise only the walk can tell.
+        const auto uncertain = [i](std::int64_t j) { return j / std::gcd(i, j) > 3; };
         const bool on_lo = w.lo.n * i == a * w.lo.d;
         const bool on_hi = w.hi.n * i == b * w.hi.d;
         if (i > kDriftFree) {  // certain: a pixel or more inside the ends; walk_uncertain does the rest
@@ -165,16 +168,10 @@ private:
             if (j0 <= j1) emit_run(i, j0, j1);
             return;
         }
-        std::int64_t j0 = std::max(a, j_floor), j1 = std::min({b, j_top, i - 1});
-        if (on_lo && j0 == a && a <= j1) walk(i, a), ++j0;
-        if (on_hi && j1 == b && b >= j0) walk(i, b), --j1;
+        std::int64_t j0 = std::max(a, j_floor), j1 = std::min(b, j_top);
+        if (on_lo && j0 == a && a <= j1 && uncertain(a)) walk(i, a), ++j0;
+        if (on_hi && j1 == b && b >= j0 && uncertain(b)) walk(i, b), --j1;
         if (j0 <= j1) emit_run(i, j0, j1);
-        // The diagonal: a ray through every corner (k, k), whose side cells are
-        // (k - 1, k) and (k, k - 1), some of them beyond what the windows hold.
-        if (o_.owns_diagonal && b == i && i <= j_cap && i >= j_floor) {
-            if (diagonal_sides_) walk(i, i);
-            else emit_run(i, i, i);
-        }
     }
 
     // Far steps of the course: walks every pixel of step i that no window holds
@@ -197,7 +194,9 @@ private:
         ++counts_.walks;
         const PixelLocation p{o_.x(light_, i, j), o_.y(light_, i, j)};
         const auto is_solid = [this](int x, int y) { return obstacles_.solid(x, y); };
-        if (course_visible(light_, p, is_solid, &counts_.walk_steps)) mask_.set(p.x, p.y);
+        if (!course_visible(light_, p, is_solid, &counts_.walk_steps)) return;
+        if (o_.transposed) lit_.rows.set(p.x, p.y);
+        else lit_.columns.set(p.y, p.x);
     }
 
     bool solid(std::int64_t c, std::int64_t k) const {
@@ -209,10 +208,11 @@ private:
         if (o_.transposed) {
             const int y = o_.y(light_, i, j0);
             const int xa = o_.x(light_, i, j0), xb = o_.x(light_, i, j1);
-            mask_.set_run(y, std::min(xa, xb), std::max(xa, xb) + 1);
+            lit_.rows.set_run(y, std::min(xa, xb), std::max(xa, xb) + 1);
         } else {
             const int x = o_.x(light_, i, j0);
-            for (std::int64_t j = j0; j <= j1; ++j) mask_.set(x, o_.y(light_, i, j));
+            const int ya = o_.y(light_, i, j0), yb = o_.y(light_, i, j1);
+            lit_.columns.set_run(x, std::min(ya, yb), std::max(ya, yb) + 1);
         }
     }
 
@@ -255,11 +255,10 @@ private:
     Octant o_;
     SweepModel model_;
     std::int64_t max_d2_;
-    VisibilityMask& mask_;
+    LitPixels& lit_;
     SweepCounts& counts_;
     std::int64_t i_lo_ = 0, i_hi_ = 0, j_lo_ = 0, j_hi_ = 0;
     bool axis_open_ = false;  // course: no solid cell yet on the light's row or column (this octant's side)
-    bool diagonal_sides_ = false;  // course: a side cell of a diagonal corner so far is solid
     std::vector<Window> windows_, next_;
 };
 
@@ -274,13 +273,13 @@ void add_sweep_counts(RenderStats& stats, const SweepCounts& counts) {
     stats.steps += counts.walk_steps;
 }
 
-VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets,
-                                std::int64_t max_d2, SweepModel model, SweepCounts& counts) {
-    VisibilityMask mask(targets.intersect(obstacles.bounds()));
-    const Box box = mask.box();
-    if (box.empty() || max_d2 < 0) return mask;
+LitPixels sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets, std::int64_t max_d2,
+                           SweepModel model, SweepCounts& counts) {
+    const Box box = targets.intersect(obstacles.bounds());
+    LitPixels lit{.rows = VisibilityMask(box), .columns = VisibilityMask(Box{box.y0, box.x0, box.y1, box.x1})};
+    if (box.empty() || max_d2 < 0) return lit;
     // The light's own pixel (no octant holds it) is always reached.
-    if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) mask.set(light.x, light.y);
+    if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) lit.rows.set(light.x, light.y);
     // Eight octants. The light's row belongs to the octants going down (sy = 1),
     // its column to those going right (sx = 1), the diagonals to the x-major ones.
     for (int sy : {1, -1}) {
@@ -291,11 +290,11 @@ VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation ligh
                                     .transposed = transposed,
                                     .owns_axis = transposed ? sx > 0 : sy > 0,
                                     .owns_diagonal = !transposed};
-                OctantSweep(obstacles, light, octant, model, max_d2, box, mask, counts).run();
+                OctantSweep(obstacles, light, octant, model, max_d2, box, lit, counts).run();
             }
         }
     }
-    return mask;
+    return lit;
 }
 
 }  // namespace raycaster::detail

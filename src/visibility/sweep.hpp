@@ -99,14 +99,26 @@ private:
     std::vector<std::uint64_t> words_;
 };
 
+// The pixels a light reaches, in two masks of disjoint pixels so that every run the
+// sweep emits is a run of bits: the octants whose major axis is y emit rows, kept in
+// `rows`; those whose major axis is x emit columns, kept in `columns`, a mask of the
+// transposed box (its row x holds pixel (x, y) at bit y).
+struct LitPixels {
+    VisibilityMask rows;
+    VisibilityMask columns;
+
+    bool test(int x, int y) const { return rows.test(x, y) || columns.test(y, x); }
+    Box box() const { return rows.box(); }
+};
+
 // The pixels of `targets` (clipped to the image) within squared distance max_d2
-// (>= 0) of `light` that `light` reaches under `model`: set in the returned mask,
+// (>= 0) of `light` that `light` reaches under `model`, set in the returned masks,
 // whose box is `targets` clipped to the image. Pixels within one pixel of the light
 // are always reached; solid pixels may be set too (they shade to black whatever
 // they receive). Reads obstacles only inside the box spanned by the light and the
 // targets, grown by one pixel. Precondition: `light` lies in the image.
-VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets,
-                                std::int64_t max_d2, SweepModel model, SweepCounts& counts);
+LitPixels sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets, std::int64_t max_d2,
+                           SweepModel model, SweepCounts& counts);
 
 // Adds what a sweep did to a render's statistics.
 void add_sweep_counts(RenderStats& stats, const SweepCounts& counts);
