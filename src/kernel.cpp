@@ -15,20 +15,24 @@ namespace raycaster::detail {
 
 ObstacleMap::ObstacleMap(const Image& scene) : width_(scene.width()), height_(scene.height()) {
     flags_.resize(scene.pixels().size());
+    row_words_ = (static_cast<std::size_t>(width_) + 63) / 64;
+    column_words_ = (static_cast<std::size_t>(height_) + 63) / 64;
+    row_bits_.assign(row_words_ * static_cast<std::size_t>(height_), 0);
+    column_bits_.assign(column_words_ * static_cast<std::size_t>(width_), 0);
     mark_solid(scene, bounds());
-    mark_boundary(bounds());
     build_summed_area();
 }
 
 ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active)
     : width_(scene.width()), height_(scene.height()) {
     flags_.resize(scene.pixels().size());
-    // Boundary flags need the solidity of their neighbours: mark one pixel wider.
-    std::vector<Box> wide = active, wider = active;
-    for (Box& b : wide) b = Box{b.x0 - 1, b.y0 - 1, b.x1 + 1, b.y1 + 1};
+    row_words_ = (static_cast<std::size_t>(width_) + 63) / 64;
+    column_words_ = (static_cast<std::size_t>(height_) + 63) / 64;
+    row_bits_.assign(row_words_ * static_cast<std::size_t>(height_), 0);
+    column_bits_.assign(column_words_ * static_cast<std::size_t>(width_), 0);
+    std::vector<Box> wider = active;
     for (Box& b : wider) b = Box{b.x0 - 2, b.y0 - 2, b.x1 + 2, b.y1 + 2};
     for_each_covered_run(wider, bounds(), [&](Box run) { mark_solid(scene, run); });
-    for_each_covered_run(wide, bounds(), [&](Box run) { mark_boundary(run); });
 }
 
 void ObstacleMap::mark_solid(const Image& scene, Box run) {
@@ -36,39 +40,15 @@ void ObstacleMap::mark_solid(const Image& scene, Box run) {
         const Color* px = scene.pixels().data() + index(run.x0, y);
         std::uint8_t* f = flags_.data() + index(run.x0, y);
         const int n = run.x1 - run.x0;
-        for (int x = 0; x < n; ++x) {
-            const bool s = is_obstacle(px[x]);
-            f[x] = s ? kSolid : 0;
-            count_ += s ? 1 : 0;
-        }
-    }
-}
-
-void ObstacleMap::mark_boundary(Box run) {
-    if (count_ == 0 || run.empty()) return;
-    // A solid cell is a boundary cell unless its whole 3 x 3 block is solid. Per row:
-    // column[i] says whether the three cells above, at and below x = x0 - 1 + i are
-    // all solid (cells outside the image are open, so 0), and three neighbouring
-    // columns all solid make the block solid. The inner loops are branch-free byte
-    // operations, which GCC vectorises at -O3.
-    static_assert(kBoundary == kSolid << 1);
-    const int n = run.x1 - run.x0;
-    std::vector<std::uint8_t> column(static_cast<std::size_t>(n) + 2);
-    const int inside0 = std::max(run.x0 - 1, 0), inside1 = std::min(run.x1 + 1, width_);
-    for (int y = run.y0; y < run.y1; ++y) {
-        std::fill(column.begin(), column.end(), std::uint8_t{0});
-        const std::uint8_t* mid = flags_.data() + index(0, y);
-        if (y > 0 && y + 1 < height_) {
-            const std::uint8_t* up = mid - width_;
-            const std::uint8_t* down = mid + width_;
-            std::uint8_t* c = column.data() + (inside0 - (run.x0 - 1));  // c[k]: column inside0 + k
-            for (int x = inside0; x < inside1; ++x) c[x - inside0] = up[x] & mid[x] & down[x] & kSolid;
-        }
-        std::uint8_t* f = flags_.data() + index(run.x0, y);
-        const std::uint8_t* c = column.data();
+        std::uint64_t* bits = row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
         for (int i = 0; i < n; ++i) {
-            const auto open_near = static_cast<std::uint8_t>(~(c[i] & c[i + 1] & c[i + 2]));
-            f[i] = static_cast<std::uint8_t>(f[i] | ((f[i] & open_near & kSolid) << 1));
+            const bool s = is_obstacle(px[i]);
+            f[i] = s ? kSolid : 0;
+            if (!s) continue;
+            ++count_;
+            const auto x = static_cast<std::size_t>(run.x0 + i);
+            bits[x >> 6] |= std::uint64_t{1} << (x & 63);
+            column_bits_[x * column_words_ + (static_cast<std::size_t>(y) >> 6)] |= std::uint64_t{1} << (y & 63);
         }
     }
 }

@@ -41,18 +41,18 @@ struct Box {
     }
 };
 
-// The scene's obstacles, looked up by the kernels: a solid mask, the boundary
-// cells, and optionally a summed-area table, so that "is there any obstacle in
-// this box" costs four reads.
+// The scene's obstacles, looked up by the kernels: a solid mask as bytes, the same
+// as bits in rows and in columns (so that a scan for the next solid cell along a
+// row or a column reads 64 cells a word), and optionally a summed-area table, so
+// that "is there any obstacle in this box" costs four reads.
 class ObstacleMap {
 public:
     // Masks and the summed-area table (4 bytes per pixel) over the whole image.
     explicit ObstacleMap(const Image& scene);
 
     // Masks only, and only near `active`, so the cost follows the lights' reach:
-    // solid() holds within the active boxes grown by two pixels, boundary() within
-    // them grown by one. Farther out cells read as open and any() does not count
-    // them, so callers must not ask there.
+    // they hold within the active boxes grown by two pixels. Farther out cells read
+    // as open and any() does not count them, so callers must not ask there.
     ObstacleMap(const Image& scene, const std::vector<Box>& active);
 
     int width() const { return width_; }
@@ -67,21 +67,19 @@ public:
     // Row y's flags, indexed by x (0 <= y < height), and the solid bit of a flag.
     const std::uint8_t* row(int y) const { return flags_.data() + index(0, y); }
     static constexpr bool is_solid_flag(std::uint8_t flags) { return (flags & kSolid) != 0; }
-    // A solid cell with at least one open 8-neighbour (cells outside the image are
-    // open): the only kind of cell a ray through open space can meet first.
-    bool boundary(int x, int y) const {
-        return x >= 0 && y >= 0 && x < width_ && y < height_ && (flags_[index(x, y)] & kBoundary) != 0;
-    }
-    // Calls fn(x, y) for every boundary cell of `box` (clipped to the image), row by row.
+
+    // Calls fn(x) for each solid cell (x, y) with x0 <= x <= x1, in increasing x;
+    // cells outside the image are open.
     template <class Fn>
-    void for_each_boundary(Box box, Fn&& fn) const {
-        const Box b = box.intersect(bounds());
-        for (int y = b.y0; y < b.y1; ++y) {
-            const std::uint8_t* row = flags_.data() + index(0, y);
-            for (int x = b.x0; x < b.x1; ++x) {
-                if (row[x] & kBoundary) fn(x, y);
-            }
-        }
+    void for_each_solid_in_row(int y, int x0, int x1, Fn&& fn) const {
+        if (y < 0 || y >= height_) return;
+        scan(row_bits_, row_words_, y, std::max(x0, 0), std::min(x1, width_ - 1), fn);
+    }
+    // Calls fn(y) for each solid cell (x, y) with y0 <= y <= y1, in increasing y.
+    template <class Fn>
+    void for_each_solid_in_column(int x, int y0, int y1, Fn&& fn) const {
+        if (x < 0 || x >= width_) return;
+        scan(column_bits_, column_words_, x, std::max(y0, 0), std::min(y1, height_ - 1), fn);
     }
 
     // True when no obstacle lies in `box` clipped to the image: O(1) with the
@@ -97,17 +95,36 @@ private:
         return table_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_ + 1) +
                       static_cast<std::size_t>(x)];
     }
+    // The set bits a..b (inclusive) of line `line` of a bit table, in order.
+    template <class Fn>
+    static void scan(const std::vector<std::uint64_t>& bits, std::size_t words, int line, int a, int b, Fn& fn) {
+        if (a > b) return;
+        const std::uint64_t* w = bits.data() + static_cast<std::size_t>(line) * words;
+        std::size_t k = static_cast<std::size_t>(a) >> 6;
+        const std::size_t last = static_cast<std::size_t>(b) >> 6;
+        std::uint64_t word = w[k] & (~std::uint64_t{0} << (a & 63));
+        for (;;) {
+            if (k == last) word &= ~std::uint64_t{0} >> (63 - (b & 63));
+            while (word != 0) {
+                fn(static_cast<int>((k << 6) + static_cast<std::size_t>(__builtin_ctzll(word))));
+                word &= word - 1;
+            }
+            if (k == last) return;
+            word = w[++k];
+        }
+    }
 
     int width_;
     int height_;
     void mark_solid(const Image& scene, Box run);
-    void mark_boundary(Box run);
     void build_summed_area();
 
     std::uint64_t count_ = 0;
     static constexpr std::uint8_t kSolid = 1;
-    static constexpr std::uint8_t kBoundary = 2;
-    std::vector<std::uint8_t> flags_;  // kSolid | kBoundary per pixel
+    std::vector<std::uint8_t> flags_;  // kSolid per pixel
+    std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
+    std::vector<std::uint64_t> row_bits_;     // bit x of row y: (x, y) is solid
+    std::vector<std::uint64_t> column_bits_;  // bit y of column x: (x, y) is solid
     std::vector<std::uint32_t> table_;  // (width + 1) x (height + 1) prefix sums
 };
 

@@ -222,25 +222,43 @@ private:
         next_.clear();
         for (const Window& w : windows_) {
             // Candidate cells: k with k / (c + 1) < hi and (k + 1) / c > lo for the
-            // course, widened by one for exact's half-cell offsets; each is then
-            // tested exactly.
+            // course, widened by one for exact's half-cell offsets; each solid one
+            // is then tested exactly.
             const std::int64_t k0 = std::max<std::int64_t>(0, floor_div(w.lo.n * c, w.lo.d) - 1);
             const std::int64_t k1 = ceil_div(w.hi.n * (c + 1), w.hi.d) + 1;
+            solid_cells(c, k0, k1);
             Slope from = w.lo;
             bool open = true;
-            for (std::int64_t k = k0; k <= k1 && open; ++k) {
+            for (const std::int64_t k : solids_) {
                 const Window cell = blocked(model_, c, k);
                 if (!(cell.lo < w.hi)) break;     // this and every later cell lies above the window
                 if (!(from < cell.hi)) continue;  // below what is left of the window
-                if (!solid(c, k)) continue;
                 ++counts_.cells;
                 if (from <= cell.lo) keep({from, cell.lo});
                 from = cell.hi;
                 open = from <= w.hi;
+                if (!open) break;
             }
             if (open) keep({from, w.hi});
         }
         windows_.swap(next_);
+    }
+
+    // The solid cells (c, k) with k0 <= k <= k1 into solids_, by increasing k, read
+    // 64 at a time from the obstacle map's bits.
+    void solid_cells(std::int64_t c, std::int64_t k0, std::int64_t k1) {
+        solids_.clear();
+        const int a = o_.transposed ? o_.x(light_, c, k0) : o_.y(light_, c, k0);
+        const int b = o_.transposed ? o_.x(light_, c, k1) : o_.y(light_, c, k1);
+        const int at = o_.transposed ? light_.x : light_.y;
+        const int s = o_.transposed ? o_.sx : o_.sy;
+        const auto add = [&](int v) { solids_.push_back(s * (v - at)); };
+        if (o_.transposed) {
+            obstacles_.for_each_solid_in_row(o_.y(light_, c, 0), std::min(a, b), std::max(a, b), add);
+        } else {
+            obstacles_.for_each_solid_in_column(o_.x(light_, c, 0), std::min(a, b), std::max(a, b), add);
+        }
+        if (s < 0) std::reverse(solids_.begin(), solids_.end());
     }
 
     void keep(Window w) {
@@ -260,6 +278,7 @@ private:
     std::int64_t i_lo_ = 0, i_hi_ = 0, j_lo_ = 0, j_hi_ = 0;
     bool axis_open_ = false;  // course: no solid cell yet on the light's row or column (this octant's side)
     std::vector<Window> windows_, next_;
+    std::vector<std::int64_t> solids_;  // scratch for cut()
 };
 
 }  // namespace
