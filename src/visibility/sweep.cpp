@@ -153,14 +153,20 @@ private:
         // The course. A ray whose slope equals a window's end passes exactly through
         // the corner of the solid cell that made that end (0 and 1, the octant's own
         // ends, are the axis and the diagonal). The walk passes a corner diagonally
-        // when it arrives within its 8e-8 corner tolerance, which then puts it back
-        // on the line exactly. In between, each boundary it leaves in the major
-        // direction right after another one moves it 2e-8 * slope off the line
-        // (each of its nudges), and in the minor direction it never crosses two in a
-        // row: so from corner to corner it drifts at most 2e-8 * (j / g), g =
-        // gcd(i, j), and with j / g <= 3 it passes every corner diagonally, as the
-        // window's closed end says. Otherwise only the walk can tell.
-        const auto uncertain = [i](std::int64_t j) { return j / std::gcd(i, j) > 3; };
+        // when it arrives within its 8e-8 corner tolerance, which also puts it back
+        // on the line exactly; otherwise it passes on one side, and only the walk can
+        // tell which. In local terms its error is this: a major step taken from a
+        // major boundary (a major step right after another, or the first after a
+        // corner) starts 2e-8 past it (walk.hpp's nudge) and ends 2e-8 * slope off
+        // the line; no other step moves it off. From corner to corner, g = gcd(i, j)
+        // apart, there are (i - j) / g + 1 such steps, so it arrives
+        // 2e-8 * (j / i) * ((i - j) / g + 1) off: within the tolerance, with 1e-8 to
+        // spare for rounding, when 2 j (i - j + g) < 7 g i. Then every corner is
+        // passed diagonally, as the window's closed end says.
+        const auto uncertain = [i](std::int64_t j) {
+            const std::int64_t g = std::gcd(i, j);
+            return 2 * j * (i - j + g) >= 7 * g * i;
+        };
         const bool on_lo = w.lo.n * i == a * w.lo.d;
         const bool on_hi = w.hi.n * i == b * w.hi.d;
         if (i > kDriftFree) {  // certain: a pixel or more inside the ends; walk_uncertain does the rest

@@ -81,6 +81,37 @@ void random_scenes(SweepModel model, std::uint64_t seed, int count) {
 }
 
 TEST(Sweep, CourseEqualsTheWalkOnRandomScenes) { random_scenes(SweepModel::course, 11, 3000); }
+
+// Scenes full of lattice corners that rays pass exactly: checkerboards, sparse
+// grids of single cells, and diagonal lines, up to 160 pixels, so that rays pass
+// many corners and the walk's drift grows. Counts the walks: the test also shows
+// that the path that walks ran.
+TEST(Sweep, CourseEqualsTheWalkWhereRaysPassLatticeCorners) {
+    hard::Rng rng(hard::seed_or(13));
+    std::uint64_t walks = 0;
+    for (int n = 0; n < hard::scaled(60); ++n) {
+        const int w = rng.between(40, 160), h = rng.between(40, 160);
+        Image scene(w, h, kWhite);
+        const int kind = n % 3, period = rng.between(2, 9), phase = rng.between(0, 8);
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                bool solid = false;
+                if (kind == 0) solid = (x / period + y / period) % 2 == 0 && rng.chance(70);
+                if (kind == 1) solid = (x + phase) % period == 0 && (y + phase) % (period + 1) == 0;
+                if (kind == 2) solid = (x * 3 + y * period + phase) % 23 == 0;
+                if (solid) scene.at(x, y) = kBlack;
+            }
+        }
+        const detail::ObstacleMap map(scene);
+        const PixelLocation light{rng.between(0, w - 1), rng.between(0, h - 1)};
+        detail::SweepCounts counts;
+        ASSERT_EQ(compare(map, light, map.bounds(), std::int64_t{w} * w + std::int64_t{h} * h, SweepModel::course,
+                          counts, "corner scene " + std::to_string(n)),
+                  0);
+        walks += counts.walks;
+    }
+    EXPECT_GT(walks, 0u) << "some rays pass a solid cell's corner where the walk has drifted";
+}
 TEST(Sweep, ExactEqualsTheTraversalOnRandomScenes) { random_scenes(SweepModel::exact, 12, 3000); }
 
 }  // namespace
