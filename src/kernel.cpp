@@ -9,6 +9,7 @@
 #include "raycaster/walk.hpp"
 #include "engines/spans.hpp"
 #include "falloff_steps.hpp"
+#include "visibility/exact.hpp"
 #include "visibility/sweep.hpp"
 
 namespace raycaster::detail {
@@ -140,7 +141,7 @@ std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& pr
     auto plan = std::make_unique<CourseSetup>();
     SweepCounts counts;
     plan->lit = sweep_visibility(obstacles_, prepared.light.position, receivers, prepared.max_d2,
-                                  SweepModel::course, counts);
+                                 visibility_ == Visibility::exact ? SweepModel::exact : SweepModel::course, counts);
     add_sweep_counts(stats, counts);
     if (prepared.light.strength <= FalloffSteps::kMaxStrength &&
         receivers.area() >= kStepsReceiversPerLevel * FalloffSteps::levels(prepared.light.color)) {
@@ -171,14 +172,17 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
     RenderStats stats;
     const auto* plan = static_cast<const CourseSetup*>(light_plan);
     if (!prune_) {
-        // The reference path: every open pair walked.
+        // The reference path: every open pair decided by the rule.
         const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
         std::uint64_t steps = 0;
+        VisibilityCounts exact_counts;
         for_each_receiver(obstacles_, acc, box, from, std::numeric_limits<std::int64_t>::max(), false,
                           [](Color) { return false; }, stats, [&](int x, int y, std::int64_t d2, Color& sum) {
             const PixelLocation to{x, y};
             bool lit;
-            if (to.adjacent_to(from)) {
+            if (visibility_ == Visibility::exact) {
+                lit = exact_visible(obstacles_, from, to, exact_counts);
+            } else if (to.adjacent_to(from)) {
                 ++stats.adjacent;
                 lit = true;
             } else {
@@ -192,7 +196,8 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
             ++stats.lit;
             sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
         });
-        stats.steps = steps;
+        stats.walks += exact_counts.traversals;
+        stats.steps = steps + exact_counts.steps;
         add_counts(totals, stats);
         return;
     }

@@ -211,14 +211,18 @@ public:
     virtual void shade(const LightBuffer& buf, Box region, Image& out) const = 0;
 };
 
-// The course model (rules 1-9), bit for bit. With prune, the light's reach is cut
-// exactly (beyond it every contribution truncates to 0) and the visibility sweep
-// (visibility/sweep.hpp) decides which pixels within it are lit, walking only
-// what it cannot decide; without prune every open pair is walked.
+// Course shading of point lights, one sample per pixel: the course model (rules
+// 1-9) bit for bit with course visibility, and `--visibility exact` with exact
+// visibility. With prune, the light's reach is cut exactly (beyond it every
+// contribution truncates to 0) and the visibility sweep (visibility/sweep.hpp)
+// decides which pixels within it are lit; without prune every open pair is decided
+// by the rule itself (the course walk or the exact traversal): the reference path.
 class CourseKernel final : public Kernel {
 public:
-    CourseKernel(const Image& scene, const ObstacleMap& obstacles, bool prune)
-        : scene_(scene), obstacles_(obstacles), prune_(prune) {}
+    // `visibility` is course or exact.
+    CourseKernel(const Image& scene, const ObstacleMap& obstacles, bool prune,
+                 Visibility visibility = Visibility::course)
+        : scene_(scene), obstacles_(obstacles), prune_(prune), visibility_(visibility) {}
 
     std::unique_ptr<LightBuffer> make_buffer(Box box) const override;
     Box reach(const PreparedLight& light) const override;
@@ -235,6 +239,7 @@ private:
     const Image& scene_;
     const ObstacleMap& obstacles_;
     bool prune_;
+    Visibility visibility_;
 };
 
 // The loop every kernel runs over a light's box: visits each pixel the light could

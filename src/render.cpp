@@ -2,6 +2,7 @@
 // and hands the job to the chosen scheduler.
 #include "raycaster/render.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <stdexcept>
@@ -77,6 +78,13 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     validate_lights(lights, scene);
     const bool course = options.course_model();
     if (!course) detail::validate_modes(options, lights);
+    // Course shading of point lights with one sample, under course or exact
+    // visibility: the 8-bit kernel with the sweep. Everything else (precise shading,
+    // samples, area lights, fast visibility): the modes kernel.
+    const bool points = std::none_of(lights.begin(), lights.end(), [](const Light& l) { return l.radius > 0; });
+    const bool eight_bit = options.shading == Shading::course && options.samples == 1 &&
+                           (options.visibility == Visibility::course ||
+                            (options.visibility == Visibility::exact && points));
 
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
@@ -84,16 +92,15 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     prepared.reserve(lights.size());
     const detail::Box image{0, 0, scene.width(), scene.height()};
     for (const Light& light : lights) prepared.push_back(detail::prepare_light(light, image));
-    // The course kernel reads obstacles only within the lights' reach (all of the
-    // image without pruning) and needs no summed-area table: its shadow maps answer
-    // the light's row and column from their own scans. The accuracy modes (sampled
-    // segments, area lights) test boxes anywhere, through the table.
+    // The 8-bit kernel reads obstacles only within the lights' reach (all of the
+    // image without pruning) and needs no summed-area table. The accuracy modes
+    // (sampled segments, area lights) test boxes anywhere, through the table.
     std::vector<detail::Box> active;
     for (const detail::PreparedLight& p : prepared) active.push_back(options.prune ? p.reach : image);
-    const detail::ObstacleMap obstacles = course ? detail::ObstacleMap(scene, active) : detail::ObstacleMap(scene);
+    const detail::ObstacleMap obstacles = eight_bit ? detail::ObstacleMap(scene, active) : detail::ObstacleMap(scene);
     std::unique_ptr<detail::Kernel> kernel;
-    if (course) {
-        kernel = std::make_unique<detail::CourseKernel>(scene, obstacles, options.prune);
+    if (eight_bit) {
+        kernel = std::make_unique<detail::CourseKernel>(scene, obstacles, options.prune, options.visibility);
     } else {
         kernel = std::make_unique<detail::ModesKernel>(scene, obstacles, options);
     }
