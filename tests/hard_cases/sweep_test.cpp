@@ -112,6 +112,65 @@ TEST(Sweep, CourseEqualsTheWalkWhereRaysPassLatticeCorners) {
     }
     EXPECT_GT(walks, 0u) << "some rays pass a solid cell's corner where the walk has drifted";
 }
+// Every obstacle pattern of a 3 x 3 block, at every offset of a 9 x 9 scene, seen
+// from its centre and from a corner: all 512 x 49 scenes, every pixel, both models.
+TEST(Sweep, EveryPatternOfABlockAtEveryOffset) {
+    const int step = hard::kDivisor;  // under a sanitizer every 8th pattern
+    for (const SweepModel model : {SweepModel::course, SweepModel::exact}) {
+        for (const PixelLocation light : {PixelLocation{4, 4}, PixelLocation{0, 0}}) {
+            for (int pattern = 0; pattern < 512; pattern += step) {
+                for (int oy = 0; oy <= 6; ++oy) {
+                    for (int ox = 0; ox <= 6; ++ox) {
+                        Image scene(9, 9, kWhite);
+                        for (int b = 0; b < 9; ++b) {
+                            if (pattern & (1 << b)) scene.at(ox + b % 3, oy + b / 3) = kBlack;
+                        }
+                        const detail::ObstacleMap map(scene);
+                        detail::SweepCounts counts;
+                        ASSERT_EQ(compare(map, light, map.bounds(), 128, model, counts,
+                                          "pattern " + std::to_string(pattern) + " at (" + std::to_string(ox) + ", " +
+                                              std::to_string(oy) + ")"),
+                                  0);
+                    }
+                }
+            }
+        }
+    }
+}
+
+// Long rays: beyond 3535 pixels the sweep walks what it cannot certify (its far
+// path); and slopes down to 1:12,000 over 12,000 columns. The last columns of each
+// scene, every pixel, against the walk.
+TEST(Sweep, CourseEqualsTheWalkOnLongRays) {
+    hard::Rng rng(hard::seed_or(14));
+    struct Case {
+        int w, h, percent;
+        PixelLocation light;
+        int from_x;  // pixels compared: x >= from_x
+    };
+    const Case cases[] = {{.w = 3700, .h = 9, .percent = 1, .light = {0, 4}, .from_x = 3500},
+                          {.w = 3700, .h = 9, .percent = 1, .light = {3699, 0}, .from_x = 0},
+                          {.w = 12001, .h = 2, .percent = 0, .light = {0, 0}, .from_x = 11900}};
+    std::uint64_t far_walks = 0;
+    for (const Case& c : cases) {
+        Image scene(c.w, c.h, kWhite);
+        for (int y = 0; y < c.h; ++y) {
+            for (int x = 0; x < c.w; ++x) {
+                if (rng.chance(c.percent) && !(x == c.light.x && y == c.light.y)) scene.at(x, y) = kBlack;
+            }
+        }
+        if (c.percent == 0) scene.at(6000, 0) = kBlack;  // one cell on the long row
+        const detail::ObstacleMap map(scene);
+        detail::SweepCounts counts;
+        const detail::Box compared = c.from_x == 0 ? detail::Box{0, 0, 200, c.h} : detail::Box{c.from_x, 0, c.w, c.h};
+        ASSERT_EQ(compare(map, c.light, compared, std::int64_t{c.w} * c.w + std::int64_t{c.h} * c.h,
+                          SweepModel::course, counts, std::to_string(c.w) + "x" + std::to_string(c.h)),
+                  0);
+        far_walks += counts.walks;
+    }
+    EXPECT_GT(far_walks, 0u) << "the far path walked";
+}
+
 TEST(Sweep, ExactEqualsTheTraversalOnRandomScenes) { random_scenes(SweepModel::exact, 12, 3000); }
 
 }  // namespace
