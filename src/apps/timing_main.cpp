@@ -101,12 +101,13 @@ const std::vector<std::string> kSweepColumns = {
 
 // One thing to time on a configuration: a library engine or a peer.
 struct Measured {
-    std::string renderer;  // "course" (the library, pruned), "naive" or "libtcod"
+    std::string renderer;  // "course" (the library, pruned), "naive", "exact" or "libtcod"
     Engine engine = Engine::sequential;
     int threads = 1;
     int column_chunk = 0;
-    bool library = true;  // renders through raycaster::render (so must be course-exact)
+    bool library = true;  // renders through raycaster::render (so must be course-exact with course visibility)
     bool prune = true;
+    Visibility visibility = Visibility::course;
     int reps = 1;  // measured repetitions
 };
 
@@ -116,17 +117,6 @@ struct Outcome {
     std::optional<RenderStats> stats;
 };
 
-// Sets the columns engine's chunking where this library version has it; throws
-// std::invalid_argument when asked for chunks it cannot do.
-template <class Options>
-void set_column_chunk(Options& options, int chunk) {
-    if constexpr (requires { options.column_chunk; }) {
-        options.column_chunk = chunk;
-    } else if (chunk != 0) {
-        throw std::invalid_argument("--column-chunks: this library's columns engine has no chunking");
-    }
-}
-
 Outcome render_once(const Measured& m, const Image& scene, const std::vector<Light>& lights) {
     Outcome o;
     if (m.library) {
@@ -134,7 +124,8 @@ Outcome render_once(const Measured& m, const Image& scene, const std::vector<Lig
         options.engine = m.engine;
         options.max_threads = m.threads;
         options.prune = m.prune;
-        set_column_chunk(options, m.column_chunk);
+        options.visibility = m.visibility;
+        options.column_chunk = m.column_chunk;
         RenderStats stats;
         o.seconds = seconds_of([&] { o.image = render(scene, lights, options, &stats); });
         o.stats = stats;
@@ -237,12 +228,23 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
 
         std::vector<Measured> measured;
         for (const PlannedRun& r : p.runs) {
-            measured.push_back({"course", r.engine, r.threads, r.column_chunk, true, true, options.reps});
+            measured.push_back({.renderer = "course",
+                                .engine = r.engine,
+                                .threads = r.threads,
+                                .column_chunk = r.column_chunk,
+                                .reps = options.reps});
         }
         for (const Peer peer : p.peers) {
-            if (peer == Peer::naive) measured.push_back({"naive", Engine::sequential, 1, 0, true, false, naive_reps});
-            if (peer == Peer::libtcod) {
-                measured.push_back({"libtcod", Engine::sequential, 1, 0, false, true, options.reps});
+            switch (peer) {
+                case Peer::naive:
+                    measured.push_back({.renderer = "naive", .prune = false, .reps = naive_reps});
+                    break;
+                case Peer::exact:
+                    measured.push_back({.renderer = "exact", .visibility = Visibility::exact, .reps = options.reps});
+                    break;
+                case Peer::libtcod:
+                    measured.push_back({.renderer = "libtcod", .library = false, .reps = options.reps});
+                    break;
             }
         }
 
@@ -250,13 +252,17 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
             // The course-exact image every output is compared with: the first
             // library render of this configuration (sequential when measured).
             std::optional<Image> reference;
-            if (std::none_of(measured.begin(), measured.end(), [](const Measured& m) { return m.library; })) {
+            if (std::none_of(measured.begin(), measured.end(),
+                             [](const Measured& m) { return m.library && m.visibility == Visibility::course; })) {
                 reference = render(scene, lights, RenderOptions{});
             }
             const auto check = [&](const Measured& m, const Outcome& o) {
-                if (!reference) reference = o.image;
+                if (!reference) {
+                    const bool course_exact = m.library && m.visibility == Visibility::course;
+                    reference = course_exact ? o.image : render(scene, lights, RenderOptions{});
+                }
                 const double differing = differing_fraction(*reference, o.image);
-                if (m.library && differing != 0.0) {
+                if (m.library && m.visibility == Visibility::course && differing != 0.0) {
                     all_exact = false;
                     std::cerr << "timing: error: " << describe(c) << ": " << m.renderer << " "
                               << engine_name(m.engine) << " with " << m.threads

@@ -65,6 +65,7 @@ double parse_double(std::string_view s, std::string_view option) {
 std::string_view peer_name(Peer peer) {
     switch (peer) {
         case Peer::naive: return "naive";
+        case Peer::exact: return "exact";
         case Peer::libtcod: return "libtcod";
     }
     return "unknown";
@@ -123,7 +124,7 @@ std::string timing_usage() {
            "                         handed to whichever thread is free (default 0, the library's)\n"
            "  --strength S,...       light strength, the divisor in exp(-d^2/S) (default 1e5)\n"
            "  --scene FILE.png       measure this scene instead of generated ones (repeatable)\n"
-           "  --peer P,...           also measure naive (prune off) and/or libtcod (FOV_SHADOW)\n"
+           "  --peer P,...           also measure naive (prune off), exact (exact visibility), libtcod\n"
            "  --reps N               measured runs per configuration (default 5)\n"
            "  --naive-reps N         measured runs of the naive peer, which takes seconds (default: --reps)\n"
            "  --warmup N             unmeasured runs before them (default 1)\n"
@@ -224,10 +225,12 @@ TimingOptions parse_timing_options(const std::vector<std::string>& args) {
             for (const std::string_view item : split_list(list, name)) {
                 if (item == "naive") {
                     o.peers.push_back(Peer::naive);
+                } else if (item == "exact") {
+                    o.peers.push_back(Peer::exact);
                 } else if (item == "libtcod") {
                     o.peers.push_back(Peer::libtcod);
                 } else {
-                    throw std::invalid_argument(name + ": unknown peer " + quoted(item) + " (expected naive or libtcod)");
+                    throw std::invalid_argument(name + ": unknown peer " + quoted(item) + " (expected naive, exact or libtcod)");
                 }
             }
         } else if (name == "--label") {

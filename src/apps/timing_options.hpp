@@ -20,6 +20,7 @@ struct ImageSize {
 // Renderers measured beside the library's engines.
 enum class Peer {
     naive,    // the same library with prune = false: every (pixel, light) pair walked
+    exact,    // the same library with exact visibility (--visibility exact), pruned
     libtcod,  // libtcod's FOV_SHADOW per light with the course's colour arithmetic
 };
 std::string_view peer_name(Peer peer);
