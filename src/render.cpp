@@ -59,8 +59,7 @@ std::string_view engine_name(Engine engine) {
     return "unknown";
 }
 
-Image render(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options,
-             RenderStats* stats) {
+void validate(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options) {
     if (options.max_threads < 1) {
         throw std::invalid_argument("max_threads must be at least 1, got " + std::to_string(options.max_threads));
     }
@@ -75,8 +74,13 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
         throw std::invalid_argument("samples must be at least 1, got " + std::to_string(options.samples));
     }
     validate_lights(lights, scene);
+    if (!options.course_model()) detail::validate_modes(options, lights);
+}
+
+Image render(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options,
+             RenderStats* stats) {
+    validate(scene, lights, options);
     const bool course = options.course_model();
-    if (!course) detail::validate_modes(options, lights);
 
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();

@@ -86,16 +86,22 @@ struct RenderStats {
                                          // threads shade as they go)
 };
 
+// The one check of a render's inputs, which render() makes first and the CLI makes
+// before it starts (no range is checked twice in two places): the scene is not
+// empty; every light lies inside it with a finite strength > 0 (validate_lights);
+// options.max_threads >= 1, column_chunk >= 0, samples >= 1; and, for the
+// accuracy modes (options not course_model()), samples at most 64 and > 1 only
+// with exact visibility, every light's radius finite and in [0, kMaxLightRadius].
+// Throws std::invalid_argument naming the field and the value.
+void validate(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options);
+
 // Renders `scene` lit by `lights`. With the default options this is the course
 // model: each non-obstacle pixel receives the saturating sum of the contributions
 // of the lights whose course walk reaches it, shaded by the scene's own colour;
 // obstacle pixels are black (see raycaster.hpp for the rules). Other visibility,
 // shading and samples options select the accuracy modes (README, quality.hpp).
 // Zero lights give a black image.
-// Throws std::invalid_argument when options.max_threads < 1, column_chunk < 0 or
-// samples is out of range (or > 1 without exact visibility), when the scene is
-// empty, or when a light lies outside the scene, has a strength that is not finite
-// and positive, or a radius outside [0, kMaxLightRadius]; std::system_error when a
+// Throws std::invalid_argument when validate() does; std::system_error when a
 // thread cannot be started (the threads already started are joined first).
 Image render(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options = {},
              RenderStats* stats = nullptr);

@@ -1,5 +1,5 @@
 # The command-line programs: two faces over the same library call.
-add_executable(raycaster_cli raycaster_main.cpp default_scene.cpp)
+add_executable(raycaster_cli raycaster_main.cpp default_scene.cpp numbers.cpp)
 set_target_properties(raycaster_cli PROPERTIES OUTPUT_NAME raycaster)
 target_include_directories(raycaster_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(raycaster_cli PRIVATE ${RAYCASTER_WARNINGS})
@@ -7,13 +7,13 @@ target_link_libraries(raycaster_cli PRIVATE raycaster CLI11::CLI11)
 install(TARGETS raycaster_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The timing harness. Its testable pieces (option parsing, the CSV writer, the
-# scene generator, the sum lab, the peers) form a small library that the tests
-# in tests/timing/ link too.
+# scene generator, the sum lab, the peers, the accuracy study) form a small
+# library that the tests in tests/timing/ and tests/hard_cases/ link too.
 add_library(raycaster_timing_support STATIC
-  timing_options.cpp timing_csv.cpp scene_generator.cpp timing_sum.cpp timing_peers.cpp)
+  timing_options.cpp numbers.cpp timing_csv.cpp scene_generator.cpp timing_sum.cpp timing_peers.cpp accuracy.cpp)
 target_include_directories(raycaster_timing_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(raycaster_timing_support PRIVATE ${RAYCASTER_WARNINGS})
-target_link_libraries(raycaster_timing_support PUBLIC raycaster Threads::Threads)
+target_link_libraries(raycaster_timing_support PUBLIC raycaster CLI11::CLI11 Threads::Threads)
 # The context lines of every CSV: compiler and build type as CMake saw them, and
 # the source folder, where `git rev-parse` finds the commit at run time.
 target_compile_definitions(raycaster_timing_support PRIVATE
@@ -34,8 +34,3 @@ endif()
 add_executable(timing timing_main.cpp)
 target_compile_options(timing PRIVATE ${RAYCASTER_WARNINGS})
 target_link_libraries(timing PRIVATE raycaster_timing_support)
-# The accuracy study (issue 4) joins the harness when its source is present.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/accuracy.cpp)
-  target_sources(timing PRIVATE accuracy.cpp)
-  target_compile_definitions(timing PRIVATE RAYCASTER_HAVE_ACCURACY)
-endif()

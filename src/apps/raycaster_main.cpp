@@ -25,7 +25,6 @@
 
 #include <cerrno>
 #include <chrono>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -33,15 +32,18 @@
 #include <iostream>
 #include <limits>
 #include <new>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "apps/default_scene.hpp"
+#include "apps/numbers.hpp"
 #include "raycaster/png.hpp"
 #include "raycaster/quality.hpp"
 #include "raycaster/render.hpp"
@@ -63,72 +65,50 @@ struct UsageError : std::invalid_argument {
     using std::invalid_argument::invalid_argument;
 };
 
-// A decimal integer, at least 1 (or 0 too, with zero_allowed), with an optional
-// '+'; values above `cap` become `cap` (digits beyond what a long holds included),
-// so "a maximum of 10^30 threads" means "as many as can be used". Throws
-// UsageError naming the option and the text otherwise.
+// A decimal integer (apps::parse_decimal: an optional '+', digits), at least 1 (or
+// 0 too, with zero_allowed); values above `cap` become `cap` (digits beyond what
+// 64 bits hold included), so "a maximum of 10^30 threads" means "as many as can
+// be used". Throws UsageError naming the option and the text otherwise.
 long parse_count(const std::string& text, const char* option, bool zero_allowed, long cap) {
-    std::size_t first = 0;
-    if (!text.empty() && text[0] == '+') first = 1;
-    bool digits = text.size() > first;
-    for (std::size_t i = first; i < text.size(); ++i) digits = digits && text[i] >= '0' && text[i] <= '9';
-    if (!digits) {
+    const std::optional<std::uint64_t> v = apps::parse_decimal(text, static_cast<std::uint64_t>(cap), apps::Above::cap);
+    if (!v) {
         throw UsageError(std::string(option) + (zero_allowed ? " must be 0 or a positive integer, got '"
                                                              : " must be a positive integer, got '") +
                          text + "'");
     }
-    const std::size_t start = text.find_first_not_of('0', first);
-    if (start == std::string::npos) {
-        if (zero_allowed) return 0;
-        throw UsageError(std::string(option) + " must be at least 1, got '" + text + "'");
-    }
-    const std::string significant = text.substr(start);
-    if (significant.size() > 18) return cap;  // more than any long below 10^18 holds
-    const long v = std::stol(significant);
-    return v > cap ? cap : v;
+    if (*v == 0 && !zero_allowed) throw UsageError(std::string(option) + " must be at least 1, got '" + text + "'");
+    return static_cast<long>(*v);
 }
 
-// "X,Y,STRENGTH[,#RRGGBB]", checked against the scene it lights.
+// "X,Y,STRENGTH[,#RRGGBB]", checked against the scene it lights by the library's
+// validate_lights.
 Light parse_light_option(const std::string& text, const Image& scene) {
     std::vector<std::string> parts;
     std::stringstream in(text);
     for (std::string part; std::getline(in, part, ',');) parts.push_back(part);
-    const std::string prefix = "--light '" + text + "': ";
+    const std::string source = "--light '" + text + "'";
+    const std::string prefix = source + ": ";
     if (parts.size() != 3 && parts.size() != 4) {
         throw std::invalid_argument(prefix + "expected X,Y,STRENGTH[,#RRGGBB]");
     }
-    auto coordinate = [&](const std::string& s, const char* field, int size) {
-        std::size_t used = 0;
-        long v = -1;
-        try {
-            v = std::stol(s, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (used != s.size() || s.empty()) {
-            throw std::invalid_argument(prefix + field + " must be an integer, got '" + s + "'");
-        }
-        if (v < 0 || v >= size) {
-            throw std::invalid_argument(prefix + field + " = " + s + " is outside the image (0 <= " + field + " < " +
-                                        std::to_string(size) + ")");
-        }
-        return static_cast<int>(v);
+    // An integer, negative ones included (they lie outside any image); beyond an
+    // int, the largest int (outside too).
+    auto coordinate = [&](const std::string& s, const char* field) {
+        const bool negative = !s.empty() && s[0] == '-';
+        const std::string_view digits = std::string_view(s).substr(negative ? 1 : 0);
+        const std::optional<std::uint64_t> v =
+            digits.empty() || digits[0] == '+'
+                ? std::nullopt
+                : apps::parse_decimal(digits, std::numeric_limits<int>::max(), apps::Above::cap);
+        if (!v) throw std::invalid_argument(prefix + field + " must be an integer, got '" + s + "'");
+        return negative ? -static_cast<int>(*v) : static_cast<int>(*v);
     };
     Light light;
-    light.position.x = coordinate(parts[0], "X", scene.width());
-    light.position.y = coordinate(parts[1], "Y", scene.height());
-    std::size_t used = 0;
-    try {
-        light.strength = std::stod(parts[2], &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used != parts[2].size() || parts[2].empty()) {
-        throw std::invalid_argument(prefix + "STRENGTH must be a number, got '" + parts[2] + "'");
-    }
-    if (!(std::isfinite(light.strength) && light.strength > 0)) {
-        throw std::invalid_argument(prefix + "STRENGTH must be finite and > 0, got '" + parts[2] + "'");
-    }
+    light.position.x = coordinate(parts[0], "X");
+    light.position.y = coordinate(parts[1], "Y");
+    const std::optional<double> strength = apps::parse_real(parts[2]);
+    if (!strength) throw std::invalid_argument(prefix + "STRENGTH must be a number, got '" + parts[2] + "'");
+    light.strength = *strength;
     if (parts.size() == 4) {
         try {
             light.color = parse_hex_color(parts[3]);
@@ -136,6 +116,7 @@ Light parse_light_option(const std::string& text, const Image& scene) {
             throw std::invalid_argument(prefix + e.what());
         }
     }
+    validate_lights({light}, scene, source);
     return light;
 }
 
@@ -244,8 +225,7 @@ int run(int argc, char** argv) {
         ->check(CLI::IsMember({"course", "exact", "fast"}));
     app.add_option("--shading", shading_text, "course (default) or precise")
         ->check(CLI::IsMember({"course", "precise"}));
-    app.add_option("--samples", samples, "N: N x N samples per pixel, 1-64 (needs --visibility exact)")
-        ->check(CLI::Range(1, 64));
+    app.add_option("--samples", samples, "N: N x N samples per pixel (needs --visibility exact)");
 
     long threads = 1;
     std::int64_t max_pixels = kDefaultMaxPixels;
@@ -302,8 +282,10 @@ int run(int argc, char** argv) {
     if (!visibility_text.empty()) options.visibility = parse_visibility(visibility_text);
     if (!shading_text.empty()) options.shading = parse_shading(shading_text);
     if (app.count("--samples") > 0) options.samples = samples;
-    if (options.samples > 1 && options.visibility != Visibility::exact) {
-        std::cerr << "raycaster: error: --samples " << options.samples << " needs --visibility exact\n";
+    try {
+        validate(scene, lights, options);  // the library's own check, before the output is touched
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "raycaster: error: " << e.what() << "\n";
         return kExitUsage;
     }
     const std::string job = std::to_string(scene.width()) + "x" + std::to_string(scene.height()) + " scene, " +

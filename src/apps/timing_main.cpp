@@ -10,7 +10,7 @@
 // of biasing one.
 //
 // Exit codes: 0 success; 1 a render failed or a library render differed from the
-// course-exact image; 2 bad usage, or a part that is not built.
+// course-exact image; 2 bad usage (CLI11's message), or a part that is not built.
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,11 +19,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "apps/accuracy.hpp"
 #include "apps/scene_generator.hpp"
 #include "apps/timing_csv.hpp"
 #include "apps/timing_options.hpp"
@@ -32,9 +34,6 @@
 #include "raycaster/png.hpp"
 #include "raycaster/render.hpp"
 
-#ifdef RAYCASTER_HAVE_ACCURACY
-#include "apps/accuracy.hpp"
-#endif
 
 namespace {
 
@@ -115,25 +114,11 @@ struct Outcome {
     std::optional<RenderStats> stats;
 };
 
-// Sets the columns engine's chunking where this library version has it; throws
-// std::invalid_argument when asked for chunks it cannot do.
-template <class Options>
-void set_column_chunk(Options& options, int chunk) {
-    if constexpr (requires { options.column_chunk; }) {
-        options.column_chunk = chunk;
-    } else if (chunk != 0) {
-        throw std::invalid_argument("--column-chunks: this library's columns engine has no chunking");
-    }
-}
-
 Outcome render_once(const Measured& m, const Image& scene, const std::vector<Light>& lights) {
     Outcome o;
     if (m.library) {
-        RenderOptions options;
-        options.engine = m.engine;
-        options.max_threads = m.threads;
-        options.prune = m.prune;
-        set_column_chunk(options, m.column_chunk);
+        const RenderOptions options{
+            .engine = m.engine, .max_threads = m.threads, .column_chunk = m.column_chunk, .prune = m.prune};
         RenderStats stats;
         o.seconds = seconds_of([&] { o.image = render(scene, lights, options, &stats); });
         o.stats = stats;
@@ -141,26 +126,6 @@ Outcome render_once(const Measured& m, const Image& scene, const std::vector<Lig
         o.seconds = seconds_of([&] { o.image = render_libtcod(scene, lights); });
     }
     return o;
-}
-
-// The counters that only some versions of the library keep (the shadow map's),
-// read when RenderStats has them and left empty otherwise, so that the harness
-// builds against any version of the kernel.
-template <class Stats>
-std::string map_decided_of(const Stats& s) {
-    if constexpr (requires { s.map_decided; }) {
-        return std::to_string(s.map_decided);
-    } else {
-        return "";
-    }
-}
-template <class Stats>
-std::string map_cells_of(const Stats& s) {
-    if constexpr (requires { s.map_cells; }) {
-        return std::to_string(s.map_cells);
-    } else {
-        return "";
-    }
 }
 
 std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double fraction, const Measured& m,
@@ -190,10 +155,7 @@ std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double
             for (const std::uint64_t v : values) r.push_back(std::to_string(v));
         };
         counts({static_cast<std::uint64_t>(s.threads), s.pairs_considered, s.obstacle_pixels, s.culled_by_radius,
-                s.saturated, s.adjacent, s.clear_boxes});
-        r.push_back(map_decided_of(s));
-        counts({s.walks, s.steps, s.shadowed});
-        r.push_back(map_cells_of(s));
+                s.saturated, s.adjacent, s.clear_boxes, s.map_decided, s.walks, s.steps, s.shadowed, s.map_cells});
         r.push_back(csv_number(s.prepare_seconds));
         r.push_back(csv_number(s.light_seconds));
         r.push_back(csv_number(s.shade_seconds));
@@ -381,31 +343,21 @@ int run_sum_lab(const TimingOptions& options, CsvWriter& csv) {
 }
 
 int run(int argc, char** argv) {
-    const std::vector<std::string> args(argv + 1, argv + argc);
     TimingOptions options;
+    const std::unique_ptr<CLI::App> app = timing_app(options);
     try {
-        options = parse_timing_options(args);
-    } catch (const std::invalid_argument& e) {
-        std::cerr << "timing: error: " << e.what() << "\n";
-        return kExitUsage;
+        app->parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app->exit(e) == 0 ? 0 : kExitUsage;  // --help prints the help and exits 0
     }
-    if (options.mode == TimingOptions::Mode::help) {
-        std::cout << timing_usage();
-        return 0;
-    }
+    const std::vector<std::string> args(argv + 1, argv + argc);
     if (options.mode == TimingOptions::Mode::accuracy) {
-#ifdef RAYCASTER_HAVE_ACCURACY
         try {
             return run_accuracy_study(options.csv, options.seed, options.reps);
         } catch (const std::exception& e) {
             std::cerr << "timing: error: accuracy study: " << e.what() << "\n";
             return kExitFailure;
         }
-#else
-        std::cerr << "timing: error: --accuracy: the accuracy study is not built into this timing "
-                     "(src/apps/accuracy.cpp is absent)\n";
-        return kExitUsage;
-#endif
     }
     if (std::find(options.peers.begin(), options.peers.end(), Peer::libtcod) != options.peers.end() &&
         !libtcod_peer_built()) {

@@ -1,63 +1,47 @@
 #include "apps/timing_options.hpp"
 
 #include <algorithm>
-#include <charconv>
-#include <cmath>
-#include <stdexcept>
-#include <string>
+#include <limits>
+
+#include "apps/numbers.hpp"
 
 namespace raycaster::apps {
 
 namespace {
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+// The largest count any list takes: far beyond a useful one, far below int's end.
+constexpr std::uint64_t kMaxCount = std::uint64_t{1} << 30;
 
-std::vector<std::string_view> split_list(std::string_view text, std::string_view option) {
-    std::vector<std::string_view> items;
-    if (text.empty()) throw std::invalid_argument(std::string(option) + ": the list is empty");
-    std::size_t start = 0;
-    for (;;) {
-        const std::size_t comma = text.find(',', start);
-        const std::string_view item = text.substr(start, comma == std::string_view::npos ? text.npos : comma - start);
-        if (item.empty()) {
-            throw std::invalid_argument(std::string(option) + ": empty item in " + quoted(text));
-        }
-        items.push_back(item);
-        if (comma == std::string_view::npos) break;
-        start = comma + 1;
+template <class T>
+void keep_first_of_each(std::vector<T>& values) {
+    std::vector<T> unique;
+    for (const T& v : values) {
+        if (std::find(unique.begin(), unique.end(), v) == unique.end()) unique.push_back(v);
     }
-    return items;
+    values = unique;
 }
 
-// Whole-string integer, or nothing.
-bool to_int64(std::string_view s, std::int64_t& v) {
-    const char* end = s.data() + s.size();
-    const auto [ptr, ec] = std::from_chars(s.data(), end, v);
-    return ec == std::errc{} && ptr == end;
+CLI::Validator image_size() {
+    return CLI::Validator(
+        [](std::string& item) -> std::string {
+            return parse_size(item) ? "" : "'" + item + "' is not WIDTHxHEIGHT with both in 1..65536";
+        },
+        "", "image_size");
 }
 
-int parse_int(std::string_view s, std::string_view option, int min_value) {
-    std::int64_t v = 0;
-    if (!to_int64(s, v) || v < min_value || v > (std::int64_t{1} << 30)) {
-        throw std::invalid_argument(std::string(option) + ": " + quoted(s) + " is not an integer >= " +
-                                    std::to_string(min_value));
-    }
-    return static_cast<int>(v);
+// A name that goes into the CSV as one plain field.
+CLI::Validator csv_field() {
+    return CLI::Validator(
+        [](std::string& item) -> std::string {
+            if (!item.empty() && item.find_first_of(",\"\n\r") == std::string::npos) return "";
+            return "'" + item + "' must be non-empty, without , \" or line breaks";
+        },
+        "", "csv_field");
 }
 
-double parse_double(std::string_view s, std::string_view option) {
-    // std::stod accepts leading spaces and trailing junk; demand the whole item.
-    std::size_t used = 0;
-    double v = 0;
-    try {
-        v = std::stod(std::string(s), &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used != s.size() || s.empty() || s.front() == ' ' || !std::isfinite(v)) {
-        throw std::invalid_argument(std::string(option) + ": " + quoted(s) + " is not a finite number");
-    }
-    return v;
+CLI::Validator file_name() {
+    return CLI::Validator([](std::string& item) -> std::string { return item.empty() ? "the file name is empty" : ""; },
+                          "", "file_name");
 }
 
 }  // namespace
@@ -78,213 +62,137 @@ std::string_view layout_name(Layout layout) {
     return "unknown";
 }
 
-std::vector<ImageSize> parse_size_list(std::string_view text, std::string_view option) {
-    std::vector<ImageSize> sizes;
-    for (const std::string_view item : split_list(text, option)) {
-        const std::size_t x = item.find('x');
-        std::int64_t w = 0, h = 0;
-        if (x == std::string_view::npos || !to_int64(item.substr(0, x), w) || !to_int64(item.substr(x + 1), h) ||
-            w < 1 || h < 1 || w > 65536 || h > 65536) {
-            throw std::invalid_argument(std::string(option) + ": " + quoted(item) +
-                                        " is not WIDTHxHEIGHT with both in 1..65536");
-        }
-        sizes.push_back({static_cast<int>(w), static_cast<int>(h)});
+std::optional<ImageSize> parse_size(std::string_view text) {
+    const std::size_t x = text.find('x');
+    if (x == std::string_view::npos) return std::nullopt;
+    const std::optional<std::uint64_t> w = parse_decimal(text.substr(0, x), 65536);
+    const std::optional<std::uint64_t> h = parse_decimal(text.substr(x + 1), 65536);
+    if (!w || !h || *w < 1 || *h < 1) return std::nullopt;
+    return ImageSize{.width = static_cast<int>(*w), .height = static_cast<int>(*h)};
+}
+
+std::unique_ptr<CLI::App> timing_app(TimingOptions& o) {
+    auto app = std::make_unique<CLI::App>(
+        "timing: measures raycaster's render time over sweeps of scenes, lights and threads, one CSV row per "
+        "measured run (\"# key: value\" context lines first); or the Task 0 array-sum lab (--sum); or the "
+        "accuracy study (--accuracy)",
+        "timing");
+    app->footer(
+        "Lists are comma-separated; the product of the sweep lists is measured. With none of --sizes, --lights,\n"
+        "--densities, --threads, --layouts, --scene: the study's four default sweeps (threads, size, lights,\n"
+        "density).\n"
+        "Exit codes: 0 success; 1 a render failed or differed from the course-exact image; 2 bad usage.");
+    const CLI::Validator count = integer_in(0, kMaxCount);
+    const CLI::Validator positive = integer_in(1, kMaxCount);
+    const auto ints = [](std::vector<int>& out) {
+        return [&out](const std::vector<std::string>& items) {
+            out.clear();
+            for (const std::string& item : items) out.push_back(static_cast<int>(*parse_decimal(item, kMaxCount)));
+        };
+    };
+
+    const std::string sweep = "Sweep";
+    app->add_option_function<std::vector<std::string>>(
+           "--sizes",
+           [&o](const std::vector<std::string>& items) {
+               o.sizes.clear();
+               for (const std::string& item : items) o.sizes.push_back(*parse_size(item));
+           },
+           "Generated scene sizes (default 256x256)")
+        ->delimiter(',')->check(image_size())->type_name("WxH,...")->group(sweep);
+    app->add_option_function<std::vector<std::string>>("--lights", ints(o.lights),
+                                                       "Light counts, in the assignment's layout (default 8)")
+        ->delimiter(',')->check(count)->type_name("N,...")->group(sweep);
+    app->add_option("--densities", o.densities, "Obstacle fraction of generated scenes (default 0.1)")
+        ->delimiter(',')->check(finite_real("in [0, 1)", [](double d) { return d >= 0 && d < 1; }))
+        ->type_name("D,...")->group(sweep);
+    app->add_option_function<std::vector<std::string>>(
+           "--threads", ints(o.threads), "Thread counts for the parallel engines (default: the core count)")
+        ->delimiter(',')->check(positive)->type_name("N,...")->group(sweep);
+    app->add_option("--engines", o.engines, "Engines to measure (default all three)")
+        ->delimiter(',')
+        ->transform(one_of<Engine>({{"sequential", Engine::sequential},
+                                    {"lights", Engine::lights},
+                                    {"columns", Engine::columns}}))
+        ->type_name("E,...")->group(sweep);
+    app->add_option("--layouts", o.layouts,
+                    "Where the lights stand: the assignment's columns (default) and/or a cluster near the left edge")
+        ->delimiter(',')
+        ->transform(one_of<Layout>({{"assignment", Layout::assignment}, {"cluster", Layout::cluster}}))
+        ->type_name("L,...")->group(sweep);
+    app->add_option_function<std::vector<std::string>>(
+           "--column-chunks", ints(o.column_chunks),
+           "Columns engine: 0 = one block per thread, N = chunks of N columns handed to whichever thread is free "
+           "(default 0, the library's)")
+        ->delimiter(',')->check(count)->type_name("N,...")->group(sweep);
+    app->add_option("--strength", o.strengths, "Light strength, the divisor in exp(-d^2/S) (default 1e5)")
+        ->delimiter(',')->check(finite_real("> 0", [](double s) { return s > 0; }))
+        ->type_name("S,...")->group(sweep);
+    app->add_option("--scene", o.scenes, "Measure this scene instead of generated ones (repeatable)")
+        ->check(file_name())->type_name("FILE.png")->group(sweep);
+    app->add_option("--peer", o.peers, "Also measure naive (prune off) and/or libtcod (FOV_SHADOW)")
+        ->delimiter(',')
+        ->transform(one_of<Peer>({{"naive", Peer::naive}, {"libtcod", Peer::libtcod}}))
+        ->type_name("P,...")->group(sweep);
+    app->add_option("--naive-reps", o.naive_reps,
+                    "Measured runs of the naive peer, which takes seconds (default: --reps)")
+        ->check(positive)->type_name("N")->group(sweep);
+    app->add_option("--config-budget", o.config_budget,
+                    "A run (engine and threads, or peer) repeats no more once its renders took S seconds (it keeps "
+                    "at least one); 0 = no limit")
+        ->capture_default_str()->check(finite_real(">= 0", [](double s) { return s >= 0; }))->type_name("S")->group(sweep);
+    app->add_option("--label", o.label, "The CSV's sweep column (default custom)")
+        ->check(csv_field())->type_name("NAME")->group(sweep);
+    std::vector<CLI::Option*> sweep_only;
+    for (CLI::Option* option : app->get_options()) {
+        if (option->get_group() == sweep) sweep_only.push_back(option);
     }
-    return sizes;
-}
 
-std::vector<int> parse_int_list(std::string_view text, std::string_view option, int min_value) {
-    std::vector<int> values;
-    for (const std::string_view item : split_list(text, option)) values.push_back(parse_int(item, option, min_value));
-    return values;
-}
+    const std::string sum = "Task 0 array sum";
+    CLI::Option* sum_flag =
+        app->add_flag_callback("--sum", [&o] { o.mode = TimingOptions::Mode::sum; },
+                               "Run the array-sum lab instead of the sweeps")
+            ->group(sum);
+    CLI::Option* elements = app->add_option("--sum-elements", o.sum_elements, "Array length")
+                                ->capture_default_str()->check(integer_in(1, std::uint64_t{1} << 34))->type_name("N")->group(sum);
+    CLI::Option* sum_threads =
+        app->add_option_function<std::vector<std::string>>("--sum-threads", ints(o.sum_threads),
+                                                           "Thread counts of the parallel sum (default 1,2,4,10,100,1000)")
+            ->delimiter(',')->check(positive)->type_name("N,...")->group(sum);
+    CLI::Option* accuracy =
+        app->add_flag_callback("--accuracy", [&o] { o.mode = TimingOptions::Mode::accuracy; },
+                               "Run the accuracy study instead (its CSV: rows per mode and scene)")
+            ->group("Accuracy study");
+    for (CLI::Option* flag : {sum_flag, accuracy}) flag->disable_flag_override();
+    sum_flag->excludes(accuracy);
+    for (CLI::Option* option : {elements, sum_threads}) option->needs(sum_flag);
+    for (CLI::Option* option : sweep_only) option->excludes(sum_flag)->excludes(accuracy);
 
-std::vector<double> parse_double_list(std::string_view text, std::string_view option) {
-    std::vector<double> values;
-    for (const std::string_view item : split_list(text, option)) values.push_back(parse_double(item, option));
-    return values;
-}
+    const std::string common = "Every mode";
+    app->add_option("--reps", o.reps, "Measured runs per configuration")->capture_default_str()->check(positive)->type_name("N")->group(common);
+    app->add_option("--warmup", o.warmup, "Unmeasured runs before them")->capture_default_str()->check(count)->type_name("N")->group(common);
+    app->add_option("--seed", o.seed, "Seed of the generated scenes")
+        ->capture_default_str()->check(integer_in(0, std::numeric_limits<std::uint64_t>::max()))->type_name("N")->group(common);
+    app->add_option("--csv", o.csv, "Write the CSV there (default stdout)")
+        ->check(file_name())->type_name("FILE")->group(common);
+    app->add_flag_callback("--no-progress", [&o] { o.progress = false; },
+                           "No progress bar on stderr (it only shows on a terminal)")
+        ->disable_flag_override()->group(common);
 
-std::string timing_usage() {
-    return "timing: measures raycaster's render time over sweeps of scenes, lights and threads\n"
-           "\n"
-           "usage: timing [sweep options] [--csv FILE]\n"
-           "       timing --sum [--sum-elements N] [--sum-threads LIST] [--reps N] [--csv FILE]\n"
-           "       timing --accuracy [--seed N] [--reps N] [--csv FILE]\n"
-           "\n"
-           "Sweep options (lists are comma-separated; the product of the lists is measured):\n"
-           "  --sizes WxH,...        generated scene sizes (default 256x256)\n"
-           "  --lights N,...         light counts, in the assignment's layout (default 8)\n"
-           "  --densities D,...      obstacle fraction of generated scenes, 0 <= D < 1 (default 0.1)\n"
-           "  --threads N,...        thread counts for the parallel engines (default: the core count)\n"
-           "  --engines E,...        sequential, lights, columns (default all three)\n"
-           "  --layouts L,...        assignment (default) and/or cluster (8 lights near the left edge)\n"
-           "  --column-chunks N,...  columns engine: 0 = one block per thread, N = chunks of N columns\n"
-           "                         handed to whichever thread is free (default 0, the library's)\n"
-           "  --strength S,...       light strength, the divisor in exp(-d^2/S) (default 1e5)\n"
-           "  --scene FILE.png       measure this scene instead of generated ones (repeatable)\n"
-           "  --peer P,...           also measure naive (prune off) and/or libtcod (FOV_SHADOW)\n"
-           "  --reps N               measured runs per configuration (default 5)\n"
-           "  --naive-reps N         measured runs of the naive peer, which takes seconds (default: --reps)\n"
-           "  --warmup N             unmeasured runs before them (default 1)\n"
-           "  --config-budget S      a run (engine and threads, or peer) repeats no more once its renders\n"
-           "                         took S seconds (it keeps at least one); 0 = no limit (default)\n"
-           "  --seed N               seed of the generated scenes (default 1)\n"
-           "  --label NAME           the CSV's sweep column (default custom)\n"
-           "  --csv FILE             write the CSV there (default stdout)\n"
-           "  --no-progress          no progress bar on stderr (it only shows on a terminal)\n"
-           "With none of --sizes, --lights, --densities, --threads, --layouts, --scene: the study's four\n"
-           "default sweeps (threads, size, lights, density).\n"
-           "\n"
-           "Exit codes: 0 success; 1 a render failed or differed from the course-exact image;\n"
-           "2 bad usage, or a part that is not built.\n";
+    // Asking twice measures once.
+    app->callback([&o] {
+        keep_first_of_each(o.engines);
+        keep_first_of_each(o.peers);
+    });
+    return app;
 }
 
 TimingOptions parse_timing_options(const std::vector<std::string>& args) {
-    TimingOptions o;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string& arg = args[i];
-        std::string name = arg;
-        std::string value;
-        bool has_value = false;
-        if (const std::size_t eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
-            name = arg.substr(0, eq);
-            value = arg.substr(eq + 1);
-            has_value = true;
-        }
-        const auto take = [&]() -> std::string {
-            if (has_value) return value;
-            if (i + 1 >= args.size()) throw std::invalid_argument(name + ": a value is required");
-            return args[++i];
-        };
-        const auto flag = [&] {
-            if (has_value) throw std::invalid_argument(name + ": takes no value, got " + quoted(value));
-        };
-        if (name == "--help" || name == "-h") {
-            flag();
-            o.mode = TimingOptions::Mode::help;
-        } else if (name == "--sum") {
-            flag();
-            o.mode = TimingOptions::Mode::sum;
-        } else if (name == "--accuracy") {
-            flag();
-            o.mode = TimingOptions::Mode::accuracy;
-        } else if (name == "--no-progress") {
-            flag();
-            o.progress = false;
-        } else if (name == "--sizes") {
-            o.sizes = parse_size_list(take(), name);
-        } else if (name == "--lights") {
-            o.lights = parse_int_list(take(), name, 0);
-        } else if (name == "--densities") {
-            o.densities = parse_double_list(take(), name);
-            for (const double d : o.densities) {
-                if (!(d >= 0.0 && d < 1.0)) {
-                    throw std::invalid_argument(name + ": density " + std::to_string(d) + " is outside [0, 1)");
-                }
-            }
-        } else if (name == "--threads") {
-            o.threads = parse_int_list(take(), name, 1);
-        } else if (name == "--engines") {
-            o.engines.clear();
-            const std::string list = take();  // the views below point into it
-            for (const std::string_view item : split_list(list, name)) {
-                try {
-                    o.engines.push_back(parse_engine(item));
-                } catch (const std::invalid_argument& e) {
-                    throw std::invalid_argument(name + ": " + e.what());
-                }
-            }
-        } else if (name == "--column-chunks") {
-            o.column_chunks = parse_int_list(take(), name, 0);
-        } else if (name == "--strength") {
-            o.strengths = parse_double_list(take(), name);
-            for (const double s : o.strengths) {
-                if (!(s > 0.0)) throw std::invalid_argument(name + ": strength " + std::to_string(s) + " must be > 0");
-            }
-        } else if (name == "--layouts") {
-            const std::string list = take();  // the views below point into it
-            o.layouts.clear();
-            for (const std::string_view item : split_list(list, name)) {
-                if (item == "assignment") {
-                    o.layouts.push_back(Layout::assignment);
-                } else if (item == "cluster") {
-                    o.layouts.push_back(Layout::cluster);
-                } else {
-                    throw std::invalid_argument(name + ": unknown layout " + quoted(item) +
-                                                " (expected assignment or cluster)");
-                }
-            }
-        } else if (name == "--scene") {
-            const std::string file = take();
-            if (file.empty()) throw std::invalid_argument(name + ": the file name is empty");
-            o.scenes.push_back(file);
-        } else if (name == "--peer") {
-            const std::string list = take();  // the views below point into it
-            for (const std::string_view item : split_list(list, name)) {
-                if (item == "naive") {
-                    o.peers.push_back(Peer::naive);
-                } else if (item == "libtcod") {
-                    o.peers.push_back(Peer::libtcod);
-                } else {
-                    throw std::invalid_argument(name + ": unknown peer " + quoted(item) + " (expected naive or libtcod)");
-                }
-            }
-        } else if (name == "--label") {
-            o.label = take();
-            if (o.label.empty() || o.label.find_first_of(",\"\n\r") != std::string::npos) {
-                throw std::invalid_argument(name + ": " + quoted(o.label) + " must be non-empty, without , \" or line breaks");
-            }
-        } else if (name == "--reps") {
-            o.reps = parse_int(take(), name, 1);
-        } else if (name == "--naive-reps") {
-            o.naive_reps = parse_int(take(), name, 1);
-        } else if (name == "--config-budget") {
-            const std::string text = take();
-            o.config_budget = parse_double(text, name);
-            if (o.config_budget < 0) {
-                throw std::invalid_argument(name + ": " + quoted(text) + " must be >= 0 seconds");
-            }
-        } else if (name == "--warmup") {
-            o.warmup = parse_int(take(), name, 0);
-        } else if (name == "--seed") {
-            const std::string text = take();
-            std::uint64_t seed = 0;
-            const char* end = text.data() + text.size();
-            const auto [ptr, ec] = std::from_chars(text.data(), end, seed);
-            if (ec != std::errc{} || ptr != end || text.empty()) {
-                throw std::invalid_argument(name + ": " + quoted(text) + " is not a non-negative integer");
-            }
-            o.seed = seed;
-        } else if (name == "--csv") {
-            o.csv = take();
-            if (o.csv.empty()) throw std::invalid_argument(name + ": the file name is empty");
-        } else if (name == "--sum-elements") {
-            const std::string text = take();
-            std::int64_t n = 0;
-            if (!to_int64(text, n) || n < 1 || n > (std::int64_t{1} << 34)) {
-                throw std::invalid_argument(name + ": " + quoted(text) + " is not an integer in 1..2^34");
-            }
-            o.sum_elements = static_cast<std::uint64_t>(n);
-        } else if (name == "--sum-threads") {
-            o.sum_threads = parse_int_list(take(), name, 1);
-        } else {
-            throw std::invalid_argument("unknown option " + quoted(arg) + " (see --help)");
-        }
-    }
-    // Deduplicate engines and peers: asking twice measures once.
-    std::vector<Engine> engines;
-    for (const Engine e : o.engines) {
-        if (std::find(engines.begin(), engines.end(), e) == engines.end()) engines.push_back(e);
-    }
-    o.engines = engines;
-    std::vector<Peer> peers;
-    for (const Peer p : o.peers) {
-        if (std::find(peers.begin(), peers.end(), p) == peers.end()) peers.push_back(p);
-    }
-    o.peers = peers;
-    if (o.sum_threads.empty()) o.sum_threads = {1, 2, 4, 10, 100, 1000};
-    return o;
+    TimingOptions options;
+    const std::unique_ptr<CLI::App> app = timing_app(options);
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+    app->parse(reversed);
+    return options;
 }
 
 namespace {

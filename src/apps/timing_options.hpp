@@ -3,9 +3,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "raycaster/render.hpp"
 
@@ -32,10 +36,11 @@ enum class Layout {
 std::string_view layout_name(Layout layout);
 
 // What the command line asked for. Lists left empty take the defaults of
-// make_plan().
+// make_plan(). Every option is declared in timing_options.cpp (timing_app), with
+// its range; `timing --help` prints them.
 struct TimingOptions {
-    enum class Mode { sweep, sum, accuracy, help };
-    Mode mode = Mode::sweep;
+    enum class Mode { sweep, sum, accuracy };
+    Mode mode = Mode::sweep;           // --sum, --accuracy
 
     std::vector<ImageSize> sizes;      // --sizes 128x128,512x512
     std::vector<int> lights;           // --lights 1,4,16 (>= 0)
@@ -59,23 +64,24 @@ struct TimingOptions {
     bool progress = true;              // --no-progress turns the stderr bar off
 
     // --sum (the Task 0 lab)
-    std::uint64_t sum_elements = std::uint64_t{1} << 24;  // --sum-elements N (>= 1)
-    std::vector<int> sum_threads;                          // --sum-threads LIST; default 1,2,4,10,100,1000
+    std::uint64_t sum_elements = std::uint64_t{1} << 24;  // --sum-elements N (1 .. 2^34)
+    std::vector<int> sum_threads = {1, 2, 4, 10, 100, 1000};  // --sum-threads LIST: the assignment's list
 };
 
-// Parses the arguments after the program name. Throws std::invalid_argument
-// whose message names the option and the offending value (e.g.
-// "--sizes: '12y4' is not WIDTHxHEIGHT").
+// The command line, declared with CLI11: lists split at commas (CLI11 drops empty
+// items: "1,,2" is 1,2), every number checked by the validators of numbers.hpp,
+// enumerations by name. Parsing fills `options` (which must outlive the app);
+// repeated engines and peers are measured once. The help is generated from the
+// declarations.
+std::unique_ptr<CLI::App> timing_app(TimingOptions& options);
+
+// Parses the arguments after the program name. Throws CLI::ParseError as CLI11
+// does: CLI::CallForHelp for --help, CLI::ValidationError whose message names the
+// option and the offending value (e.g. "--sizes: '12y4' is not WIDTHxHEIGHT ...").
 TimingOptions parse_timing_options(const std::vector<std::string>& args);
 
-// The usage text printed by --help.
-std::string timing_usage();
-
-// The list parsers behind the options; each throws std::invalid_argument naming
-// `option` and the bad item. Empty items ("1,,2") and empty lists are refused.
-std::vector<ImageSize> parse_size_list(std::string_view text, std::string_view option);
-std::vector<int> parse_int_list(std::string_view text, std::string_view option, int min_value);
-std::vector<double> parse_double_list(std::string_view text, std::string_view option);
+// "WIDTHxHEIGHT" with both in 1..65536, or nothing.
+std::optional<ImageSize> parse_size(std::string_view text);
 
 // One configuration to measure: the scene (generated or a file), its lights,
 // and every engine x thread count to run on it.

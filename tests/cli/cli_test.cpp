@@ -397,11 +397,14 @@ TEST(CliInput, BadLightOptions) {
     Fixture f;
     const std::pair<const char*, const char*> cases[] = {
         {"1,2", "--light '1,2': expected X,Y,STRENGTH[,#RRGGBB]"},
-        {"12,0,5", "--light '12,0,5': X = 12 is outside the image (0 <= X < 12)"},
-        {"0,-1,5", "--light '0,-1,5': Y = -1 is outside the image (0 <= Y < 8)"},
+        {"12,0,5", "--light '12,0,5': light 0: x = 12 is outside the image (0 <= x < 12)"},
+        {"0,-1,5", "--light '0,-1,5': light 0: y = -1 is outside the image (0 <= y < 8)"},
+        {"0,99999999999,5", "--light '0,99999999999,5': light 0: y = 2147483647 is outside the image (0 <= y < 8)"},
         {"0,x,5", "--light '0,x,5': Y must be an integer, got 'x'"},
-        {"0,0,0", "--light '0,0,0': STRENGTH must be finite and > 0, got '0'"},
-        {"0,0,inf", "--light '0,0,inf': STRENGTH must be finite and > 0, got 'inf'"},
+        {"0,0,0", "--light '0,0,0': light 0: strength must be finite and > 0, got 0"},
+        {"0,0,x", "--light '0,0,x': STRENGTH must be a number, got 'x'"},
+        {"0,0, 5", "--light '0,0, 5': STRENGTH must be a number, got ' 5'"},
+        {"0,0,inf", "--light '0,0,inf': light 0: strength must be finite and > 0, got inf"},
         {"0,0,5,#12345", "--light '0,0,5,#12345': colour '#12345' is not of the form #rrggbb"},
     };
     for (auto [value, message] : cases) {

@@ -1,7 +1,7 @@
 # The timing harness's tests. The unit tests link the harness's own pieces
 # (raycaster_timing_support), which the automatic *_test.cpp rule in
 # tests/CMakeLists.txt cannot do, hence the *_tests.cpp names and this list.
-add_executable(timing_support_tests options_tests.cpp csv_tests.cpp scenes_tests.cpp)
+add_executable(timing_support_tests options_tests.cpp numbers_tests.cpp csv_tests.cpp scenes_tests.cpp)
 target_compile_options(timing_support_tests PRIVATE ${RAYCASTER_WARNINGS})
 target_link_libraries(timing_support_tests PRIVATE raycaster_timing_support GTest::gtest GTest::gtest_main)
 gtest_discover_tests(timing_support_tests PROPERTIES LABELS timing DISCOVERY_TIMEOUT 120)
@@ -14,13 +14,6 @@ foreach(mode sweep sum peers budget usage)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.cmake)
   set_tests_properties(timing_smoke_${mode} PROPERTIES LABELS timing TIMEOUT 120)
 endforeach()
-if(NOT EXISTS ${PROJECT_SOURCE_DIR}/src/apps/accuracy.cpp)
-  add_test(NAME timing_smoke_accuracy_absent
-           COMMAND ${CMAKE_COMMAND} -DTIMING=$<TARGET_FILE:timing> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke
-                   -DMODE=accuracy_absent -P ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.cmake)
-  set_tests_properties(timing_smoke_accuracy_absent PROPERTIES LABELS timing TIMEOUT 60)
-endif()
-
 # The plotting tool on tiny study CSVs, where Debian's python has matplotlib
 # (tools/ run under /usr/bin/python3: the python3 first on PATH may not see it).
 find_program(RAYCASTER_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)

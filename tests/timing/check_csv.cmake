@@ -2,9 +2,8 @@
 # Usage: cmake -DTIMING=<timing binary> -DOUT=<scratch folder> -DMODE=<mode>
 #        [-DLIBTCOD=ON|OFF] -P check_csv.cmake
 # Modes: sweep (a tiny sweep), sum (the Task 0 lab), peers (naive and libtcod),
-# budget (--config-budget), usage (bad options exit 2 naming the value),
-# accuracy_absent, plots (tiny
-# study CSVs through tools/plot_study.py; needs -DPYTHON= and -DTOOLS=).
+# budget (--config-budget), usage (bad options exit 2 naming the value), plots
+# (tiny study CSVs through tools/plot_study.py; needs -DPYTHON= and -DTOOLS=).
 # Expected values are counted by hand from the options each mode passes.
 cmake_minimum_required(VERSION 3.22)
 
@@ -180,9 +179,11 @@ elseif(MODE STREQUAL "budget")
   endif()
 
 elseif(MODE STREQUAL "usage")
-  execute_process(COMMAND ${TIMING} --sizes 12y4 RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
-  if(NOT rc EQUAL 2 OR NOT err MATCHES "--sizes: '12y4'")
-    fail("--sizes 12y4: exit ${rc} (expected 2), stderr: ${err}")
+  # CLI11's form: the option, our text, CLI11's hint; exit 2, nothing on stdout.
+  execute_process(COMMAND ${TIMING} --sizes 12y4 RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
+  if(NOT rc EQUAL 2 OR NOT out STREQUAL ""
+     OR NOT err STREQUAL "--sizes: '12y4' is not WIDTHxHEIGHT with both in 1..65536\nRun with --help for more information.\n")
+    fail("--sizes 12y4: exit ${rc} (expected 2), stdout: ${out}, stderr: ${err}")
   endif()
   execute_process(COMMAND ${TIMING} --scene ${OUT}/no_such_scene.png --lights 1 --no-progress
                   RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
@@ -190,14 +191,9 @@ elseif(MODE STREQUAL "usage")
     fail("missing scene: exit ${rc} (expected 2), stderr: ${err}")
   endif()
   execute_process(COMMAND ${TIMING} --help RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-  if(NOT rc EQUAL 0 OR NOT out MATCHES "--densities")
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "^timing: measures" OR NOT out MATCHES "Usage: timing \\[OPTIONS\\]"
+     OR NOT out MATCHES "--densities D,...:in \\[0, 1\\)")
     fail("--help: exit ${rc}, output ${out}")
-  endif()
-
-elseif(MODE STREQUAL "accuracy_absent")
-  execute_process(COMMAND ${TIMING} --accuracy RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
-  if(NOT rc EQUAL 2 OR NOT err MATCHES "accuracy study is not built")
-    fail("--accuracy without accuracy.cpp: exit ${rc} (expected 2), stderr: ${err}")
   endif()
 
 elseif(MODE STREQUAL "plots")
@@ -246,10 +242,12 @@ elseif(MODE STREQUAL "plots")
     endif()
   endfunction()
   expect_three_pages("")
-  # With the accuracy study (when this timing has it): its plot, and still three pages.
+  # With the accuracy study: its plot, and still three pages.
   execute_process(COMMAND ${TIMING} --accuracy --reps 1 --csv ${dir}/accuracy.csv
                   RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
-  if(rc EQUAL 0)
+  if(NOT rc EQUAL 0)
+    fail("timing --accuracy: exit ${rc}: ${err}")
+  else()
     execute_process(COMMAND ${PYTHON} ${TOOLS}/plot_study.py --csv-dir ${dir} --out ${dir}
                     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
     if(NOT rc EQUAL 0)
@@ -259,8 +257,6 @@ elseif(MODE STREQUAL "plots")
       fail("plot_study.py did not write accuracy.png")
     endif()
     expect_three_pages(" with the accuracy study")
-  elseif(NOT err MATCHES "accuracy study is not built")
-    fail("timing --accuracy: exit ${rc}: ${err}")
   endif()
 
 else()

@@ -1,5 +1,7 @@
 // The harness's command line and its plan: every expected value below is read
-// off the option text or counted by hand from the rules in timing_options.hpp.
+// off the option text or counted by hand from the rules in timing_options.hpp;
+// the messages are CLI11's form ("--option: " before ours) with the texts of
+// numbers.cpp and timing_options.cpp.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -10,60 +12,63 @@
 namespace raycaster::apps {
 namespace {
 
-// Runs the parser and returns the message it throws, or "" when it accepts.
+// Runs the parser and returns the message CLI11 throws, or "" when it accepts.
 std::string error_of(const std::vector<std::string>& args) {
     try {
         parse_timing_options(args);
-    } catch (const std::invalid_argument& e) {
+    } catch (const CLI::ParseError& e) {
         return e.what();
     }
     return "";
 }
 
-TEST(SizeList, ParsesWidthByHeight) {
-    const std::vector<ImageSize> sizes = parse_size_list("128x128,512x256,1x3", "--sizes");
-    ASSERT_EQ(sizes.size(), 3u);
-    EXPECT_EQ(sizes[0], (ImageSize{128, 128}));
-    EXPECT_EQ(sizes[1], (ImageSize{512, 256}));  // width first: not a square, so a swap would show
-    EXPECT_EQ(sizes[2], (ImageSize{1, 3}));
+TEST(Sizes, ParseWidthByHeight) {
+    const TimingOptions o = parse_timing_options({"--sizes", "128x128,512x256,1x3"});
+    ASSERT_EQ(o.sizes.size(), 3u);
+    EXPECT_EQ(o.sizes[0], (ImageSize{.width = 128, .height = 128}));
+    EXPECT_EQ(o.sizes[1], (ImageSize{.width = 512, .height = 256}));  // width first: not a square, so a swap would show
+    EXPECT_EQ(o.sizes[2], (ImageSize{.width = 1, .height = 3}));
+    EXPECT_EQ(parse_size("65536x1"), (ImageSize{.width = 65536, .height = 1}));
 }
 
-TEST(SizeList, RefusesMalformedItemsNamingThem) {
-    for (const char* bad : {"12y4", "0x5", "5x0", "x5", "5x", "-3x4", "4x4x4", "3 x4", "70000x1"}) {
-        try {
-            parse_size_list(bad, "--sizes");
-            ADD_FAILURE() << "accepted " << bad;
-        } catch (const std::invalid_argument& e) {
-            const std::string message = e.what();
-            EXPECT_NE(message.find("--sizes"), std::string::npos) << message;
-            EXPECT_NE(message.find(bad), std::string::npos) << message;
-        }
+TEST(Sizes, RefuseMalformedItemsNamingThem) {
+    for (const char* bad : {"12y4", "0x5", "5x0", "x5", "5x", "-3x4", "4x4x4", "3 x4", "70000x1", "0x10x4"}) {
+        EXPECT_FALSE(parse_size(bad).has_value()) << bad;
+        EXPECT_EQ(error_of({"--sizes", bad}),
+                  std::string("--sizes: '") + bad + "' is not WIDTHxHEIGHT with both in 1..65536");
     }
 }
 
-TEST(Lists, RefuseEmptyListsAndEmptyItems) {
-    EXPECT_THROW(parse_int_list("", "--lights", 0), std::invalid_argument);
-    EXPECT_THROW(parse_int_list("1,,2", "--lights", 0), std::invalid_argument);
-    EXPECT_THROW(parse_int_list("1,2,", "--lights", 0), std::invalid_argument);
-    EXPECT_THROW(parse_double_list(",0.1", "--densities"), std::invalid_argument);
+TEST(Lists, CliElevenDropsEmptyItemsButRefusesAnEmptyList) {
+    // CLI11 splits at the delimiter and keeps no empty item; an empty argument
+    // reaches the validator as one empty item.
+    EXPECT_EQ(parse_timing_options({"--lights", "1,,2"}).lights, (std::vector<int>{1, 2}));
+    EXPECT_EQ(parse_timing_options({"--lights", "1,2,"}).lights, (std::vector<int>{1, 2}));
+    EXPECT_EQ(error_of({"--lights", ""}), "--lights: '' is not an integer in [0, 1073741824]");
 }
 
-TEST(IntList, ParsesAndHonoursTheMinimum) {
-    EXPECT_EQ(parse_int_list("1,4,16", "--lights", 0), (std::vector<int>{1, 4, 16}));
-    EXPECT_EQ(parse_int_list("0", "--lights", 0), (std::vector<int>{0}));
-    EXPECT_THROW(parse_int_list("-1", "--lights", 0), std::invalid_argument);
-    EXPECT_THROW(parse_int_list("0", "--threads", 1), std::invalid_argument);
-    EXPECT_THROW(parse_int_list("2.5", "--threads", 1), std::invalid_argument);
-    EXPECT_THROW(parse_int_list("4k", "--threads", 1), std::invalid_argument);
+TEST(Lists, IntegersHonourTheirRange) {
+    EXPECT_EQ(parse_timing_options({"--lights", "1,4,16"}).lights, (std::vector<int>{1, 4, 16}));
+    EXPECT_EQ(parse_timing_options({"--lights", "0"}).lights, (std::vector<int>{0}));
+    EXPECT_EQ(parse_timing_options({"--threads", "010,+3"}).threads, (std::vector<int>{10, 3}));  // decimal, never octal
+    EXPECT_EQ(error_of({"--lights", "-1"}), "--lights: '-1' is not an integer in [0, 1073741824]");
+    EXPECT_EQ(error_of({"--threads", "0"}), "--threads: '0' is not an integer in [1, 1073741824]");
+    EXPECT_EQ(error_of({"--threads", "2,2.5"}), "--threads: '2.5' is not an integer in [1, 1073741824]");
+    EXPECT_EQ(error_of({"--threads", "4k"}), "--threads: '4k' is not an integer in [1, 1073741824]");
+    EXPECT_EQ(error_of({"--threads", "0x10"}), "--threads: '0x10' is not an integer in [1, 1073741824]");
+    EXPECT_EQ(error_of({"--threads", "1073741825"}), "--threads: '1073741825' is not an integer in [1, 1073741824]");
 }
 
-TEST(DoubleList, ParsesWholeFiniteNumbersOnly) {
-    EXPECT_EQ(parse_double_list("0,0.1,0.3,1e5", "--strength"), (std::vector<double>{0.0, 0.1, 0.3, 100000.0}));
-    EXPECT_THROW(parse_double_list("abc", "--strength"), std::invalid_argument);
-    EXPECT_THROW(parse_double_list("0.1x", "--strength"), std::invalid_argument);
-    EXPECT_THROW(parse_double_list("1e400", "--strength"), std::invalid_argument);  // overflows to inf
-    EXPECT_THROW(parse_double_list("nan", "--strength"), std::invalid_argument);
-    EXPECT_THROW(parse_double_list(" 1", "--strength"), std::invalid_argument);
+TEST(Lists, RealsAreWholeAndFinite) {
+    EXPECT_EQ(parse_timing_options({"--strength", "0.1,0.3,1e5,42"}).strengths,
+              (std::vector<double>{0.1, 0.3, 100000.0, 42.0}));
+    EXPECT_EQ(parse_timing_options({"--densities", "0,0.1"}).densities, (std::vector<double>{0.0, 0.1}));
+    for (const char* bad : {"abc", "0.1x", "1e400", "nan", "inf", " 1", "-5", "0"}) {
+        EXPECT_EQ(error_of({"--strength", bad}), std::string("--strength: '") + bad + "' is not a finite number > 0");
+    }
+    EXPECT_EQ(error_of({"--densities", "0.1,1"}), "--densities: '1' is not a finite number in [0, 1)");
+    EXPECT_EQ(error_of({"--densities", "-0.1"}), "--densities: '-0.1' is not a finite number in [0, 1)");
+    EXPECT_EQ(error_of({"--config-budget", "-1"}), "--config-budget: '-1' is not a finite number >= 0");
 }
 
 TEST(Options, DefaultsWhenNothingIsGiven) {
@@ -105,30 +110,46 @@ TEST(Options, ParsesEverySweepOption) {
 TEST(Options, ModesAndRepeatableOptions) {
     EXPECT_EQ(parse_timing_options({"--sum"}).mode, TimingOptions::Mode::sum);
     EXPECT_EQ(parse_timing_options({"--accuracy"}).mode, TimingOptions::Mode::accuracy);
-    EXPECT_EQ(parse_timing_options({"--help"}).mode, TimingOptions::Mode::help);
+    EXPECT_THROW(parse_timing_options({"--help"}), CLI::CallForHelp);
     const TimingOptions o = parse_timing_options(
-        {"--scene", "a.png", "--scene", "b.png", "--peer", "libtcod,naive", "--peer", "naive", "--sum-threads", "3,5",
-         "--sum-elements", "1000"});
-    EXPECT_EQ(o.scenes, (std::vector<std::string>{"a.png", "b.png"}));
+        {"--scene", "a.png", "--scene", "b,c.png", "--peer", "libtcod,naive", "--peer", "naive"});
+    EXPECT_EQ(o.scenes, (std::vector<std::string>{"a.png", "b,c.png"}));  // a file name is not split at commas
     EXPECT_EQ(o.peers, (std::vector<Peer>{Peer::libtcod, Peer::naive}));  // asked twice, measured once
-    EXPECT_EQ(o.sum_threads, (std::vector<int>{3, 5}));
-    EXPECT_EQ(o.sum_elements, 1000u);
+    const TimingOptions sum = parse_timing_options({"--sum", "--sum-threads", "3,5", "--sum-elements", "1000"});
+    EXPECT_EQ(sum.sum_threads, (std::vector<int>{3, 5}));
+    EXPECT_EQ(sum.sum_elements, 1000u);
+    EXPECT_EQ(parse_timing_options({"--seed", "18446744073709551615"}).seed, 18446744073709551615u);
+    EXPECT_EQ(parse_timing_options({"--engines", "lights,lights,sequential"}).engines,
+              (std::vector<Engine>{Engine::lights, Engine::sequential}));
 }
 
-TEST(Options, ErrorsNameTheOptionAndTheValue) {
-    const std::string density = error_of({"--densities", "0.1,1"});
-    EXPECT_NE(density.find("--densities"), std::string::npos) << density;
-    EXPECT_NE(error_of({"--bogus"}).find("--bogus"), std::string::npos);
-    EXPECT_NE(error_of({"--reps", "0"}).find("'0'"), std::string::npos);
-    EXPECT_NE(error_of({"--threads"}).find("a value is required"), std::string::npos);
-    EXPECT_NE(error_of({"--engines", "gpu"}).find("gpu"), std::string::npos);
-    EXPECT_NE(error_of({"--peer", "opencv"}).find("opencv"), std::string::npos);
-    EXPECT_NE(error_of({"--strength", "-5"}).find("--strength"), std::string::npos);
-    EXPECT_NE(error_of({"--seed", "-1"}).find("--seed"), std::string::npos);
-    EXPECT_NE(error_of({"--config-budget", "-1"}).find("--config-budget"), std::string::npos);
-    EXPECT_NE(error_of({"--sum=yes"}).find("takes no value"), std::string::npos);
-    EXPECT_NE(error_of({"--label", "a,b"}).find("--label"), std::string::npos);
+TEST(Options, ErrorsInCliElevensFormNameTheOptionAndTheValue) {
+    EXPECT_EQ(error_of({"--bogus"}), "The following argument was not expected: --bogus");
+    EXPECT_EQ(error_of({"--reps", "0"}), "--reps: '0' is not an integer in [1, 1073741824]");
+    EXPECT_EQ(error_of({"--warmup", "-1"}), "--warmup: '-1' is not an integer in [0, 1073741824]");
+    EXPECT_EQ(error_of({"--threads"}), "--threads: 1 required N,...:in [1, 1073741824] missing");
+    EXPECT_EQ(error_of({"--engines", "gpu"}), "--engines: 'gpu' is not one of sequential,lights,columns");
+    EXPECT_EQ(error_of({"--engines", "0"}), "--engines: '0' is not one of sequential,lights,columns");  // names only
+    EXPECT_EQ(error_of({"--layouts", "ring"}), "--layouts: 'ring' is not one of assignment,cluster");
+    EXPECT_EQ(error_of({"--peer", "opencv"}), "--peer: 'opencv' is not one of naive,libtcod");
+    EXPECT_EQ(error_of({"--seed", "-1"}), "--seed: '-1' is not an integer in [0, 18446744073709551615]");
+    EXPECT_EQ(error_of({"--seed", "18446744073709551616"}),
+              "--seed: '18446744073709551616' is not an integer in [0, 18446744073709551615]");
+    EXPECT_EQ(error_of({"--sum-elements", "0", "--sum"}), "--sum-elements: '0' is not an integer in [1, 17179869184]");
+    EXPECT_EQ(error_of({"--sum=yes"}), "sum was given a disallowed flag override");
+    EXPECT_EQ(error_of({"--label", "a,b"}), "--label: 'a,b' must be non-empty, without , \" or line breaks");
+    EXPECT_EQ(error_of({"--csv", ""}), "--csv: the file name is empty");
     EXPECT_EQ(error_of({"--csv", "x.csv", "--reps", "2"}), "");
+}
+
+TEST(Options, ModesRefuseTheOptionsOfAnother) {
+    EXPECT_EQ(error_of({"--sum", "--accuracy"}), "--sum excludes --accuracy");
+    EXPECT_EQ(error_of({"--sum", "--sizes", "8x8"}), "--sizes excludes --sum");
+    EXPECT_EQ(error_of({"--accuracy", "--lights", "2"}), "--lights excludes --accuracy");
+    EXPECT_EQ(error_of({"--sum-threads", "2"}), "--sum-threads requires --sum");
+    // What every mode takes.
+    EXPECT_EQ(error_of({"--accuracy", "--reps", "2", "--seed", "3", "--csv", "a.csv"}), "");
+    EXPECT_EQ(error_of({"--sum", "--reps", "2", "--warmup", "0", "--no-progress"}), "");
 }
 
 std::size_t count_sweep(const std::vector<PlannedConfig>& plan, const std::string& sweep) {
@@ -174,7 +195,6 @@ TEST(Plan, LayoutsMultiplyTheConfigurations) {
     EXPECT_EQ(plan[1].scene.layout, Layout::cluster);
     EXPECT_EQ(plan[1].scene.lights, 4);
     EXPECT_EQ(plan[2].scene.lights, 8);
-    EXPECT_NE(error_of({"--layouts", "ring"}).find("ring"), std::string::npos);
 }
 
 TEST(Plan, ColumnChunksMultiplyOnlyTheColumnsEngine) {
@@ -185,7 +205,7 @@ TEST(Plan, ColumnChunksMultiplyOnlyTheColumnsEngine) {
     const std::vector<PlannedRun> expected = {
         {Engine::sequential, 1, 0}, {Engine::lights, 2, 0}, {Engine::columns, 2, 0}, {Engine::columns, 2, 8}};
     EXPECT_EQ(plan[0].runs, expected);
-    EXPECT_THROW(parse_timing_options({"--column-chunks", "-1"}), std::invalid_argument);
+    EXPECT_EQ(error_of({"--column-chunks", "-1"}), "--column-chunks: '-1' is not an integer in [0, 1073741824]");
 }
 
 TEST(Plan, SequentialIgnoresThreadCounts) {
@@ -205,8 +225,8 @@ TEST(Plan, UnspecifiedThreadsUseTheCores) {
 
 TEST(Plan, ScenesReplaceGeneratedOnesAndPeersRideAlong) {
     const std::vector<PlannedConfig> plan = make_plan(
-        parse_timing_options({"--scene", "a.png", "--scene", "b.png", "--lights", "8", "--strength", "1e5,42",
-                              "--peer", "naive"}),
+        parse_timing_options(
+            {"--scene", "a.png", "--scene", "b.png", "--lights", "8", "--strength", "1e5,42", "--peer", "naive"}),
         2);
     ASSERT_EQ(plan.size(), 4u);  // 2 strengths x 2 scenes
     EXPECT_EQ(plan[0].scene.scene_file, "a.png");
