@@ -2,8 +2,8 @@
 
 A CSV from `timing` starts with "# key: value" context lines (cpu, cores,
 compiler, build_type, commit, date, command), then a header, then one row per
-measured run. The accuracy study's CSV (`timing --accuracy`) has its own shape:
-free-form '#' lines, then one row per mode and scene (class Accuracy).
+measured run. The accuracy study's CSV (`timing --accuracy`) has the same context
+lines, then one row per mode and scene (class Accuracy).
 Everything the plots and the write-up say comes from here.
 """
 
@@ -23,20 +23,27 @@ NUMERIC = {
 }
 
 
+def read_context(path):
+    """The context lines of a CSV written by timing ("# key: value", before the
+    header) as a dict, and the lines after them."""
+    context = {}
+    lines = []
+    with open(path, newline="") as f:
+        for line in f:
+            if line.startswith("# ") and not lines:
+                key, _, value = line[2:].rstrip("\n").partition(": ")
+                context[key] = value
+            else:
+                lines.append(line)
+    return context, lines
+
+
 class Table:
     """One CSV: its context lines and its rows (dicts, numbers converted)."""
 
     def __init__(self, path):
         self.path = path
-        self.context = {}
-        lines = []
-        with open(path, newline="") as f:
-            for line in f:
-                if line.startswith("# ") and not lines:
-                    key, _, value = line[2:].rstrip("\n").partition(": ")
-                    self.context[key] = value
-                else:
-                    lines.append(line)
+        self.context, lines = read_context(path)
         self.rows = []
         for raw in csv.DictReader(lines):
             row = {}
@@ -164,7 +171,8 @@ def pareto(points):
 
 
 class Accuracy:
-    """The CSV of `timing --accuracy`: '#' context lines, then one row per (mode, scene).
+    """The CSV of `timing --accuracy`: the context lines (a "study" line among them:
+    seed, reps, ground truth), then one row per (mode, scene).
 
     modes and scenes keep the CSV's order; cell(mode, scene, column) is one number;
     points[mode] = (seconds summed over the scenes, mean_abs_error averaged over them);
@@ -173,14 +181,7 @@ class Accuracy:
 
     def __init__(self, path):
         self.path = path
-        self.context = []
-        lines = []
-        with open(path, newline="") as f:
-            for line in f:
-                if line.startswith("#"):
-                    self.context.append(line[1:].strip())
-                else:
-                    lines.append(line)
+        self.context, lines = read_context(path)
         reader = csv.DictReader(lines)
         missing = [c for c in ("mode", "scene", "seconds", "mean_abs_error") if c not in (reader.fieldnames or [])]
         if missing:
@@ -208,10 +209,13 @@ class Accuracy:
                            sum(self.cell(m, s, "mean_abs_error") for s in self.scenes) / len(self.scenes))
                        for m in self.modes}
         self.front = pareto(self.points)
-        found = re.search(r"seed (\d+)", " ".join(self.context))
+        study = self.context.get("study", "")
+        found = re.search(r"seed (\d+)", study)
         self.seed = int(found.group(1)) if found else None
-        found = re.search(r"(\d+) reps", " ".join(self.context))
+        found = re.search(r"(\d+) reps", study)
         self.reps = int(found.group(1)) if found else None
+        found = re.search(r"ground truth ([^;]*)", study)
+        self.truth = found.group(1).strip() if found else None
 
     def cell(self, mode, scene, column="mean_abs_error"):
         return self.cells[(mode, scene)][column]

@@ -1,7 +1,7 @@
 // The accuracy study.
 //
-// Scenes (96 x 64, generated from the seed with std::mt19937_64 and plain modulo, so
-// the same seed gives the same pixels with any standard library). The floor is a
+// Scenes (96 x 64, generated from the seed with apps::Rng, so the same seed gives
+// the same pixels with any standard library). The floor is a
 // pattern of light tones (so shading is not a constant); obstacles are black:
 //   rooms      1-pixel walls on a 3 x 2 grid of rooms, each wall with a 3-pixel door
 //              at a random place; 3 point lights in different rooms.
@@ -33,6 +33,9 @@
 // in every mode).
 #include "apps/accuracy.hpp"
 
+#include "apps/rng.hpp"
+#include "apps/timing_csv.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,20 +47,9 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace raycaster::apps {
 namespace {
-
-class Rng {
-public:
-    explicit Rng(std::uint64_t seed) : engine_(seed) {}
-    // Uniform-ish in [lo, hi] by modulo (bias irrelevant here, portability is not).
-    int between(int lo, int hi) { return lo + static_cast<int>(engine_() % static_cast<std::uint64_t>(hi - lo + 1)); }
-
-private:
-    std::mt19937_64 engine_;
-};
 
 Image floor_image(int width, int height) {
     Image img(width, height);
@@ -253,34 +245,10 @@ std::pair<Image, double> timed_render(const Image& scene, const std::vector<Ligh
     return {out, median(seconds)};
 }
 
-std::string format(double v, int precision = 6) {
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+std::string format(double v, int precision) {
     std::ostringstream out;
     out.precision(precision);
     out << v;
-    return out.str();
-}
-
-// What the timings depend on, recorded beside them: compiler, optimisation, cores,
-// and the load average when the run started (a shared machine's timings are noisy).
-std::string machine_context() {
-    std::ostringstream out;
-#if defined(__clang__)
-    out << "compiler clang " << __clang_major__ << "." << __clang_minor__;
-#elif defined(__GNUC__)
-    out << "compiler gcc " << __GNUC__ << "." << __GNUC_MINOR__;
-#else
-    out << "compiler unknown";
-#endif
-#ifdef NDEBUG
-    out << "; NDEBUG (optimised build)";
-#else
-    out << "; assertions on (debug build)";
-#endif
-    out << "; " << std::thread::hardware_concurrency() << " hardware threads";
-    std::ifstream load("/proc/loadavg");
-    std::string one, five, fifteen;
-    if (load >> one >> five >> fifteen) out << "; load average " << one << " " << five << " " << fifteen;
     return out.str();
 }
 
@@ -332,14 +300,10 @@ ErrorStats compare_images(const Image& truth, const Image& actual) {
 }
 
 RenderOptions ground_truth_options() {
-    RenderOptions o;
-    o.visibility = Visibility::exact;
-    o.shading = Shading::precise;
-    o.samples = 16;
-    return o;
+    return RenderOptions{.visibility = Visibility::exact, .shading = Shading::precise, .samples = 16};
 }
 
-int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps) {
+int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps, const RunContext& context) {
     if (reps < 1) {
         std::cerr << "accuracy study: reps must be at least 1, got " << reps << "\n";
         return 2;
@@ -348,11 +312,16 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
     const bool to_stdout = csv_path.empty() || csv_path == "-";
     std::ostream& info = to_stdout ? std::cerr : std::cout;
     constexpr double kConvergenceLimit = 0.5;  // mean abs error of 12x12 against 16x16
-    std::ostringstream csv;
-    csv << "# accuracy study: seed " << seed << "; " << reps
-        << " reps (median); sequential engine; ground truth exact+precise+16x16 with area lights\n";
-    csv << "# " << machine_context() << "\n";
-    csv << "mode,scene,seconds,mean_abs_error,max_abs_error,pct_pixels_off_by_more_than_2,psnr\n";
+    std::ostringstream text;
+    CsvWriter csv(text, {"mode", "scene", "seconds", "mean_abs_error", "max_abs_error", "pct_pixels_off_by_more_than_2",
+                         "psnr"});
+    write_context(csv, context);
+    csv.context("study", "seed " + std::to_string(seed) + "; " + std::to_string(reps) +
+                             " reps (median); sequential engine; ground truth exact+precise+16x16 with area lights");
+    const auto row = [&csv](const std::string& mode, const std::string& scene, double seconds, const ErrorStats& e) {
+        csv.row({mode, scene, csv_number(seconds), csv_number(e.mean_abs), std::to_string(e.max_abs),
+                 csv_number(e.pct_off_by_2), csv_number(e.psnr)});
+    };
     bool converged = true;
     struct Totals {
         double seconds = 0, error = 0;
@@ -368,28 +337,23 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
         info << scene.name << ": ground truth " << format(truth_seconds, 3) << " s; 12x12 vs 16x16 mean abs "
              << format(ce.mean_abs, 4) << ", max " << ce.max_abs
              << (ce.mean_abs > kConvergenceLimit ? " NOT CONVERGED" : "") << "\n";
-        csv << "truth-check12," << scene.name << "," << format(check_seconds) << "," << format(ce.mean_abs) << ","
-            << ce.max_abs << "," << format(ce.pct_off_by_2) << "," << format(ce.psnr) << "\n";
+        row("truth-check12", scene.name, check_seconds, ce);
         for (const Mode& mode : study_modes()) {
-            RenderOptions o;
-            o.visibility = mode.visibility;
-            o.shading = mode.shading;
-            o.samples = mode.samples;
+            const RenderOptions o{.visibility = mode.visibility, .shading = mode.shading, .samples = mode.samples};
             const std::vector<Light> lights = mode.area_lights ? scene.lights : as_points(scene.lights);
             const auto [img, seconds] = timed_render(scene.image, lights, o, reps);
             const ErrorStats e = compare_images(truth, img);
-            csv << mode.name << "," << scene.name << "," << format(seconds) << "," << format(e.mean_abs) << ","
-                << e.max_abs << "," << format(e.pct_off_by_2) << "," << format(e.psnr) << "\n";
+            row(mode.name, scene.name, seconds, e);
             totals[mode.name].seconds += seconds;
             totals[mode.name].error += e.mean_abs;
         }
     }
     if (to_stdout) {
-        std::cout << csv.str() << std::flush;
+        std::cout << text.str() << std::flush;
     } else {
         const std::string tmp = csv_path + ".tmp";
         std::ofstream out(tmp, std::ios::binary);
-        out << csv.str();
+        out << text.str();
         out.close();
         if (!out || std::rename(tmp.c_str(), csv_path.c_str()) != 0) {
             std::remove(tmp.c_str());

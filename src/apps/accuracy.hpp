@@ -12,18 +12,20 @@
 
 #include "raycaster/image.hpp"
 #include "raycaster/light.hpp"
+#include "apps/timing_csv.hpp"
 #include "raycaster/render.hpp"
 
 namespace raycaster::apps {
 
 // Runs the study and writes its CSV to `csv_path` (rows: mode, scene, seconds
 // (median of `reps` renders), mean_abs_error, max_abs_error,
-// pct_pixels_off_by_more_than_2, psnr; context lines start with '#'), and a
+// pct_pixels_off_by_more_than_2, psnr; the harness's CSV writer and context
+// lines (timing_csv.hpp: `context`, then a "study" line with the seed and reps)), and a
 // summary to stdout; with an empty path (or "-") the CSV goes to stdout and the
 // summary to stderr. Returns 0 on success, 1 when the CSV cannot be written or the
 // ground truth fails its convergence check, 2 when reps < 1 (each with a message on
 // stderr).
-int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps);
+int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps, const RunContext& context);
 
 // One scene of the study.
 struct StudyScene {

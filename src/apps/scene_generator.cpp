@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <stdexcept>
 #include <string>
 
+#include "apps/rng.hpp"
 #include "raycaster/color.hpp"
 
 namespace raycaster::apps {
@@ -15,13 +15,6 @@ namespace {
 constexpr Color kFloorLight{226, 220, 206};
 constexpr Color kFloorDark{204, 198, 184};
 constexpr Color kSolid{0, 0, 0};
-
-// A uniform integer in [lo, hi] by modulo: the bias is below 2^-40 for the small
-// ranges used here, and the mapping is the same everywhere (see the header).
-int uniform(std::mt19937_64& rng, int lo, int hi) {
-    const auto span = static_cast<std::uint64_t>(hi - lo) + 1;
-    return lo + static_cast<int>(rng() % span);
-}
 
 void check_size(int width, int height) {
     if (width < 1 || height < 1) {
@@ -60,13 +53,13 @@ Image generate_scene(const SceneSpec& spec, const std::vector<PixelLocation>& pr
     const double mean_area = 3.14159 * (max_radius + 1) * (2 * max_radius + 1) / 6.0;  // pi * E[r^2]
     const auto patience = static_cast<std::int64_t>(64.0 * static_cast<double>(total) / mean_area) + 1000;
 
-    std::mt19937_64 rng(spec.seed);
+    Rng rng(spec.seed);
     std::int64_t solid = 0;
     std::int64_t fruitless = 0;  // tries in a row that added nothing
     while (solid < target) {
-        const int cx = uniform(rng, 0, w - 1);
-        const int cy = uniform(rng, 0, h - 1);
-        const int r = uniform(rng, 1, max_radius);
+        const int cx = rng.between(0, w - 1);
+        const int cy = rng.between(0, h - 1);
+        const int r = rng.between(1, max_radius);
         const int x0 = std::max(0, cx - r), x1 = std::min(w - 1, cx + r);
         const int y0 = std::max(0, cy - r), y1 = std::min(h - 1, cy + r);
         const auto inside = [&](int x, int y) { return (x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r; };

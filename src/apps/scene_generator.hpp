@@ -13,10 +13,8 @@
 //     fraction reached is reported by obstacle_fraction();
 //   - after 64 * w * h / (mean blob area) + 1000 rejected or useless tries the
 //     generator gives up below the target (only near density 1) and throws.
-// Random numbers come from std::mt19937_64 (its output sequence is fixed by the
-// C++ standard) mapped to ranges by plain modulo, not by the library's
-// distributions, whose algorithms differ between standard libraries: the same
-// seed gives the same scene with any compiler.
+// Random numbers come from apps::Rng (rng.hpp): the same seed gives the same scene
+// with any compiler.
 #pragma once
 
 #include <cstdint>

@@ -351,9 +351,11 @@ int run(int argc, char** argv) {
         return app->exit(e) == 0 ? 0 : kExitUsage;  // --help prints the help and exits 0
     }
     const std::vector<std::string> args(argv + 1, argv + argc);
+    std::vector<std::string> command = {"timing"};
+    command.insert(command.end(), args.begin(), args.end());
     if (options.mode == TimingOptions::Mode::accuracy) {
         try {
-            return run_accuracy_study(options.csv, options.seed, options.reps);
+            return run_accuracy_study(options.csv, options.seed, options.reps, current_context(command));
         } catch (const std::exception& e) {
             std::cerr << "timing: error: accuracy study: " << e.what() << "\n";
             return kExitFailure;
@@ -379,8 +381,6 @@ int run(int argc, char** argv) {
     CsvWriter csv(out, sum ? std::vector<std::string>{"mode", "threads", "elements", "rep", "seconds", "sum",
                                                       "expected", "correct"}
                            : kSweepColumns);
-    std::vector<std::string> command = {"timing"};
-    command.insert(command.end(), args.begin(), args.end());
     write_context(csv, current_context(command));
     const int code = sum ? run_sum_lab(options, csv) : run_sweeps(options, csv);
     out.flush();

@@ -5,9 +5,9 @@
 
 #include <cstdint>
 #include <cstdlib>
-#include <random>
 #include <vector>
 
+#include "apps/rng.hpp"
 #include "raycaster/image.hpp"
 #include "raycaster/light.hpp"
 
@@ -39,17 +39,9 @@ inline std::uint64_t seed_or(std::uint64_t fixed) {
     return env && *env ? std::strtoull(env, nullptr, 10) : fixed;
 }
 
-// std::mt19937_64's sequence is fixed by the standard; ranges by plain modulo so the
-// same seed gives the same scenes with any standard library.
-class Rng {
-public:
-    explicit Rng(std::uint64_t seed) : engine_(seed) {}
-    int between(int lo, int hi) { return lo + static_cast<int>(engine_() % static_cast<std::uint64_t>(hi - lo + 1)); }
-    bool chance(int percent) { return between(0, 99) < percent; }
-
-private:
-    std::mt19937_64 engine_;
-};
+// The project's one seeded random source (src/apps/rng.hpp): the same seed gives
+// the same scenes with any standard library.
+using Rng = apps::Rng;
 
 // A w x h scene: each pixel solid with the given percent, otherwise a colour that
 // depends on the position (so a flip or transpose shows).
