@@ -17,15 +17,19 @@ and writes:
   summary.md      the peers and accuracy tables and the findings, as markdown for the README;
   raycast_writeup.pdf  three pages: Implementation, Experimental setup, Results,
       Analysis, the accuracy study included (or said not to have been run when
-      accuracy.csv is absent). Every number in its text is computed here from the CSVs.
-Run it with Debian's python (/usr/bin/python3), which sees python3-matplotlib.
+      accuracy.csv is absent), typeset with ReportLab's Platypus. Every number in
+      its text is computed here from the CSVs.
+Run it with Debian's python (/usr/bin/python3), which sees python3-matplotlib and
+python3-reportlab.
 """
 
 import argparse
+import io
 import os
 import re
 import sys
 import textwrap
+from xml.sax.saxutils import escape
 
 import study_data as sd
 
@@ -34,10 +38,20 @@ try:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.backends.backend_pdf import PdfPages
 except ImportError:
     sys.stderr.write("plot_study: matplotlib is missing: install the Debian package python3-matplotlib "
                      "(sudo apt-get install python3-matplotlib) and run this with /usr/bin/python3\n")
+    sys.exit(2)
+try:
+    from reportlab.lib import colors
+    from reportlab.lib.pagesizes import A4
+    from reportlab.lib.styles import ParagraphStyle, getSampleStyleSheet
+    from reportlab.lib.units import cm, inch
+    from reportlab.platypus import (Image, KeepInFrame, PageBreak, Paragraph, SimpleDocTemplate, Spacer, Table,
+                                    TableStyle)
+except ImportError:
+    sys.stderr.write("plot_study: reportlab is missing: install the Debian package python3-reportlab "
+                     "(sudo apt-get install python3-reportlab) and run this with /usr/bin/python3\n")
     sys.exit(2)
 
 ENGINES = ("sequential", "lights", "columns")
@@ -582,10 +596,9 @@ def accuracy_findings(acc):
     acc None: the study was not run."""
     if acc is None:
         absent = ("Accuracy: the accuracy study was not run for this folder (no accuracy.csv; tools/study runs "
-                  "it with timing --accuracy when the timing binary has it).")
+                  "it with timing --accuracy).")
         return {"setup": absent, "results": absent, "analysis": None}
-    truth = next((m.group(1).strip() for m in (re.search(r"ground truth ([^;]*)", c) for c in acc.context) if m),
-                 "the finest mode")
+    truth = acc.truth or "the finest mode"
     check = re.search(r"(\d+)$", sd.TRUTH_CHECK).group(1)
     scenes = "; ".join(f"{s}: {SCENE_NOTES[s]}" if s in SCENE_NOTES else s for s in acc.scenes)
     samples = sorted((int(m[len("samples"):]), m) for m in acc.modes
@@ -718,47 +731,6 @@ SETUP_FIXED = (
     "libtcod peer computes FOV_SHADOW per light over its reach and applies the same colour arithmetic.")
 
 
-class Page:
-    """Text laid out top-down on an A4 page with fig.text."""
-
-    def __init__(self, pdf, title=None):
-        self.pdf = pdf
-        self.fig = plt.figure(figsize=(8.27, 11.69))
-        self.y = 0.965
-        if title:
-            self.fig.text(0.07, self.y, title, fontsize=15, weight="bold", va="top")
-            self.y -= 0.035
-
-    def heading(self, text):
-        self.y -= 0.008
-        self.fig.text(0.07, self.y, text, fontsize=12, weight="bold", va="top")
-        self.y -= 0.024
-
-    def para(self, text, size=8.6, width=112, bullet=False):
-        lines = textwrap.wrap(text, width=width - (3 if bullet else 0))
-        for i, line in enumerate(lines):
-            prefix = ("- " if i == 0 else "  ") if bullet else ""
-            self.fig.text(0.07, self.y, prefix + line, fontsize=size, va="top", family="DejaVu Sans")
-            self.y -= 0.0145 * size / 8.6
-        self.y -= 0.006
-
-    def axes(self, height, ncols=1):
-        """Axes spanning the page width below the text, `height` in figure fraction."""
-        bottom = self.y - height
-        gap = 0.08
-        w = (0.86 - gap * (ncols - 1)) / ncols
-        axes = [self.fig.add_axes((0.09 + i * (w + gap), bottom + 0.035, w, height - 0.05)) for i in range(ncols)]
-        self.y = bottom - 0.005
-        return axes
-
-    def close(self, footer):
-        if self.y < 0.02:  # the footer's band: something ran off the page
-            sys.stderr.write(f"plot_study: warning: a write-up page overflows (down to y = {self.y:.3f})\n")
-        self.fig.text(0.07, 0.015, footer, fontsize=6.5, color="#555555")
-        self.pdf.savefig(self.fig)
-        plt.close(self.fig)
-
-
 def style(ax, legend=True):
     if legend:
         ax.legend(fontsize=6.5, loc="best")
@@ -768,84 +740,131 @@ def style(ax, legend=True):
     ax.yaxis.label.set_size(7.5)
 
 
+# The page: A4, 1.5 cm margins; the footer (the machine) sits in the bottom margin.
+PAGE_W, PAGE_H = A4
+MARGIN = 1.5 * cm
+FRAME_W = PAGE_W - 2 * MARGIN
+FRAME_H = PAGE_H - 2 * MARGIN
+BASE = getSampleStyleSheet()
+STYLES = {
+    "title": ParagraphStyle("title", parent=BASE["Title"], fontSize=15, leading=18, spaceAfter=4, alignment=0),
+    "h": ParagraphStyle("h", parent=BASE["Heading2"], fontSize=12, leading=14, spaceBefore=4, spaceAfter=3),
+    "body": ParagraphStyle("body", parent=BASE["BodyText"], fontSize=8.2, leading=10.2, spaceAfter=4),
+    "bullet": ParagraphStyle("bullet", parent=BASE["BodyText"], fontSize=7.9, leading=9.8, spaceAfter=3,
+                             leftIndent=9, bulletIndent=0),
+    "cell": ParagraphStyle("cell", parent=BASE["BodyText"], fontSize=6.6, leading=7.9),
+}
+
+
+def para(text, kind="body"):
+    """A flowing paragraph of plain text (escaped: the findings hold '<' and '&')."""
+    return Paragraph(escape(text), STYLES[kind], bulletText="-" if kind == "bullet" else None)
+
+
+def figure(draw, ncols, height_cm):
+    """A row of `ncols` matplotlib panels, drawn by draw(axes), as a flowable image the frame's width wide."""
+    width_in, height_in = FRAME_W / inch, height_cm / 2.54
+    fig, axes = plt.subplots(1, ncols, figsize=(width_in, height_in), squeeze=False)
+    draw(list(axes[0]))
+    fig.tight_layout(pad=0.4, w_pad=1.5)
+    data = io.BytesIO()
+    fig.savefig(data, format="png", dpi=220)
+    plt.close(fig)
+    data.seek(0)
+    return Image(data, width=FRAME_W, height=height_cm * cm)
+
+
+def runs_table(tables, acc):
+    """One row per CSV: the renders it holds, the most repetitions of a run, the command that wrote it."""
+    rows = [[Paragraph(f"<b>{h}</b>", STYLES["cell"]) for h in ("CSV", "renders", "reps", "command")]]
+    for name in ("threads", "size", "lights", "density", "cluster", "peers", "peers42", "sum"):
+        if name in tables:
+            t = tables[name]
+            reps = int(max(r["rep"] for r in t.rows)) + 1
+            # Paths shortened to file names: the folders say nothing about the measurement.
+            command = " ".join(os.path.basename(w) if "/" in w else w for w in t.context.get("command", "").split(" "))
+            rows.append([name, str(len(t.rows)), str(reps), Paragraph(escape(command), STYLES["cell"])])
+    if acc is not None:
+        rows.append(["accuracy", f"{len(acc.cells) + len(acc.truth_check)} rows", str(acc.reps),
+                     Paragraph(escape(f"{len(acc.modes)} modes x {len(acc.scenes)} scenes + {len(acc.truth_check)} "
+                                      f"convergence checks; timing --accuracy --seed {acc.seed} --reps {acc.reps}"),
+                               STYLES["cell"])])
+    table = Table(rows, colWidths=[1.6 * cm, 1.6 * cm, 1.0 * cm, FRAME_W - 4.2 * cm], repeatRows=1)
+    table.setStyle(TableStyle([
+        ("FONTSIZE", (0, 0), (-1, -1), 6.6),
+        ("VALIGN", (0, 0), (-1, -1), "TOP"),
+        ("LINEBELOW", (0, 0), (-1, 0), 0.6, colors.black),
+        ("LINEBELOW", (0, -1), (-1, -1), 0.6, colors.black),
+        ("ROWBACKGROUNDS", (0, 1), (-1, -1), [colors.white, colors.HexColor("#f2f2f2")]),
+        ("TOPPADDING", (0, 0), (-1, -1), 1.5),
+        ("BOTTOMPADDING", (0, 0), (-1, -1), 1.5),
+    ]))
+    return table
+
+
+def page(flowables):
+    """One page of the write-up: its flowables shrunk as a whole if they would not fit (never a fourth page),
+    then a page break."""
+    return [KeepInFrame(FRAME_W, FRAME_H, flowables, mode="shrink"), PageBreak()]
+
+
 def write_pdf(tables, path, elapsed, acc=None):
+    """The write-up: three A4 pages (Implementation and Experimental setup; Results; Analysis), typeset by
+    ReportLab's Platypus: paragraphs flow, figures are matplotlib rows, every number comes from the CSVs."""
     f = findings(tables)
     fa = accuracy_findings(acc)
-    any_table = next(iter(tables.values()))
-    context = any_table.context
+    context = next(iter(tables.values())).context
     footer = "Machine: " + sd.machine_line(context)
-    with PdfPages(path) as pdf:
-        p = Page(pdf, "raycaster: performance and accuracy study")
-        p.heading("Implementation")
-        p.para(IMPLEMENTATION, size=8.2, width=118)
-        p.para(IMPLEMENTATION_ACCURACY, size=8.2, width=118)
-        p.heading("Experimental setup")
-        p.para(f"Machine: {context.get('cpu', 'unknown')}, {context.get('cores', '?')} online cores; compiler "
-               f"{context.get('compiler', '?')}, build type {context.get('build_type', '?')}; commit "
-               f"{context.get('commit', 'unknown')}; measured {context.get('date', '?')}; load averages at the "
-               f"start {context.get('load', 'not recorded')} (1, 5, 15 min)"
-               + (f"; the study took {elapsed} s." if elapsed else "."), size=8.2, width=118)
-        chunks = sorted({sd.default_chunk(t) for n, t in tables.items()
-                         if n not in ("cluster", "sum") and any(r["engine"] == "columns" for r in t.rows)})
-        p.para(SETUP_FIXED + (" In the sweeps the column engine split the columns into "
-                              + " or ".join(sd.chunk_text(c) for c in chunks)
-                              + "; the load-balance sweep compares chunkings." if chunks else ""),
-               size=8.2, width=118)
-        p.para(fa["setup"], size=8.2, width=118)
-        for name in ("threads", "size", "lights", "density", "cluster", "peers", "peers42", "sum"):
-            if name in tables:
-                t = tables[name]
-                reps = int(max(r["rep"] for r in t.rows)) + 1
-                # Paths shortened to file names: the folders say nothing about the measurement.
-                command = " ".join(os.path.basename(w) if "/" in w else w
-                                   for w in t.context.get("command", "").split(" "))
-                p.para(f"{name}: {len(t.rows)} measured renders, up to {reps} per run; {command}",
-                       size=6.8, width=146, bullet=True)
-        if acc is not None:
-            p.para(f"accuracy: {len(acc.cells) + len(acc.truth_check)} rows ({len(acc.modes)} modes x "
-                   f"{len(acc.scenes)} scenes + {len(acc.truth_check)} convergence checks); timing --accuracy "
-                   f"--seed {acc.seed} --reps {acc.reps} --csv accuracy.csv", size=6.8, width=146, bullet=True)
-        # The figures in reading order, two to a row: what is left of page 1 takes the first row.
-        panels = [(n, d) for n, d in (("threads", draw_threads), ("size", draw_size), ("lights", draw_lights),
-                                      ("density", draw_density), ("cluster", draw_cluster)) if n in tables]
-        if acc is not None:
-            panels.append(("accuracy", lambda ax, _: draw_accuracy(ax, acc, fontsize=6.5)))
 
-        def row(page, pair, height):
-            axes = page.axes(height, ncols=2)
-            for ax, (n, draw) in zip(axes, pair):
-                draw(ax, tables.get(n))
-                ax.set_title(textwrap.fill(ax.get_title(), 72), fontsize=7)
+    def panel_row(pair, height_cm):
+        def draw(axes):
+            for ax, (n, draw_panel) in zip(axes, pair):
+                draw_panel(ax, tables.get(n))
+                ax.set_title(textwrap.fill(ax.get_title(), 62), fontsize=7)
                 style(ax, legend=n != "accuracy")
             for ax in axes[len(pair):]:
                 ax.set_visible(False)
+        return figure(draw, 2, height_cm)
 
-        if panels:
-            row(p, panels[:2], min(0.27, p.y - 0.04))
-        p.close(footer)
+    # The figures in reading order, two to a row: page 1 takes the first row.
+    panels = [(n, d) for n, d in (("threads", draw_threads), ("size", draw_size), ("lights", draw_lights),
+                                  ("density", draw_density), ("cluster", draw_cluster)) if n in tables]
+    if acc is not None:
+        panels.append(("accuracy", lambda ax, _: draw_accuracy(ax, acc, fontsize=6.5)))
 
-        p = Page(pdf)
-        p.heading("Results")
-        for line in f["results"] + [fa["results"]]:
-            p.para(line, size=7.9, bullet=True, width=124)
-        rest = panels[2:]
-        for i in range(0, len(rest), 2):
-            rows_left = (len(rest) - i + 1) // 2
-            row(p, rest[i:i + 2], min(0.25, (p.y - 0.03) / rows_left))
-        p.close(footer)
+    first = [para("raycaster: performance and accuracy study", "title"),
+             para("Implementation", "h"), para(IMPLEMENTATION), para(IMPLEMENTATION_ACCURACY),
+             para("Experimental setup", "h"),
+             para(f"Machine: {context.get('cpu', 'unknown')}, {context.get('cores', '?')} online cores; compiler "
+                  f"{context.get('compiler', '?')}, build type {context.get('build_type', '?')}; commit "
+                  f"{context.get('commit', 'unknown')}; measured {context.get('date', '?')}; load averages at the "
+                  f"start {context.get('load', 'not recorded')} (1, 5, 15 min)"
+                  + (f"; the study took {elapsed} s." if elapsed else "."))]
+    chunks = sorted({sd.default_chunk(t) for n, t in tables.items()
+                     if n not in ("cluster", "sum") and any(r["engine"] == "columns" for r in t.rows)})
+    first.append(para(SETUP_FIXED + (" In the sweeps the column engine split the columns into "
+                                     + " or ".join(sd.chunk_text(c) for c in chunks)
+                                     + "; the load-balance sweep compares chunkings." if chunks else "")))
+    first += [para(fa["setup"]), Spacer(1, 2), runs_table(tables, acc), Spacer(1, 6)]
+    if panels:
+        first.append(panel_row(panels[:2], 6.6))
 
-        p = Page(pdf)
-        p.heading("Analysis")
-        for line in f["analysis"] + ([fa["analysis"]] if fa["analysis"] else []):
-            p.para(line, size=7.9, width=124)
-        if "threads" in tables:
-            a, b = p.axes(min(0.19, (p.y - 0.03) / 2), ncols=2)
-            draw_speedup(a, b, tables["threads"], int(tables["threads"].context.get("cores", "1")))
-            style(a)
-            style(b, legend=False)
-        bottom = [n for n in ("peers", "sum") if n in tables]
-        if bottom:
-            axes = p.axes(min(0.21, p.y - 0.03), ncols=len(bottom))
+    second = [para("Results", "h")] + [para(line, "bullet") for line in f["results"] + [fa["results"]]]
+    rest = panels[2:]
+    for i in range(0, len(rest), 2):
+        second += [Spacer(1, 4), panel_row(rest[i:i + 2], 6.4)]
+
+    third = [para("Analysis", "h")] + [para(line) for line in f["analysis"] + ([fa["analysis"]] if fa["analysis"]
+                                                                                else [])]
+    if "threads" in tables:
+        def speedup(axes):
+            draw_speedup(axes[0], axes[1], tables["threads"], int(tables["threads"].context.get("cores", "1")))
+            style(axes[0])
+            style(axes[1], legend=False)
+        third += [Spacer(1, 4), figure(speedup, 2, 5.2)]
+    bottom = [n for n in ("peers", "sum") if n in tables]
+    if bottom:
+        def peers_and_sum(axes):
             for ax, n in zip(axes, bottom):
                 if n == "peers":
                     draw_peers(ax, tables)
@@ -854,7 +873,21 @@ def write_pdf(tables, path, elapsed, acc=None):
                     draw_sum(ax, tables["sum"])
                     ax.set_title(ax.get_title(), fontsize=7)
                 style(ax)
-        p.close(footer)
+        third += [Spacer(1, 4), figure(peers_and_sum, len(bottom), 5.6)]
+
+    def on_page(canvas, doc):
+        canvas.saveState()
+        canvas.setFont("Helvetica", 6.5)
+        canvas.setFillColor(colors.HexColor("#555555"))
+        canvas.drawString(MARGIN, 0.8 * cm, footer)
+        canvas.drawRightString(PAGE_W - MARGIN, 0.8 * cm, f"{doc.page}")
+        canvas.restoreState()
+
+    doc = SimpleDocTemplate(path, pagesize=A4, leftMargin=MARGIN, rightMargin=MARGIN, topMargin=MARGIN,
+                            bottomMargin=MARGIN, title="raycaster: performance and accuracy study")
+    story = page(first) + page(second) + page(third)
+    story.pop()  # no empty page after the last
+    doc.build(story, onFirstPage=on_page, onLaterPages=on_page)
     return path
 
 
@@ -905,7 +938,7 @@ def write_summary(tables, path, acc=None):
                              "strength 1e5 (course-exact, 1 thread, medians).")
         lines.append("")
     if acc is not None:
-        lines += [f"Accuracy study ({'; '.join(acc.context)}):", ""] + accuracy_table(acc) + [""]
+        lines += [f"Accuracy study ({acc.context.get('study', '')}):", ""] + accuracy_table(acc) + [""]
     f = findings(tables)
     fa = accuracy_findings(acc)
     lines += ["Results:", ""] + [f"- {x}" for x in f["results"] + [fa["results"]]]

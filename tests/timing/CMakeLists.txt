@@ -14,11 +14,12 @@ foreach(mode sweep sum peers budget usage)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.cmake)
   set_tests_properties(timing_smoke_${mode} PROPERTIES LABELS timing TIMEOUT 120)
 endforeach()
-# The plotting tool on tiny study CSVs, where Debian's python has matplotlib
-# (tools/ run under /usr/bin/python3: the python3 first on PATH may not see it).
+# The plotting tool on tiny study CSVs, where Debian's python has matplotlib and
+# reportlab (tools/ run under /usr/bin/python3: the python3 first on PATH may not
+# see them).
 find_program(RAYCASTER_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(RAYCASTER_DEBIAN_PYTHON)
-  execute_process(COMMAND ${RAYCASTER_DEBIAN_PYTHON} -c "import matplotlib" RESULT_VARIABLE no_matplotlib
+  execute_process(COMMAND ${RAYCASTER_DEBIAN_PYTHON} -c "import matplotlib, reportlab" RESULT_VARIABLE no_matplotlib
                   OUTPUT_QUIET ERROR_QUIET)
 endif()
 if(RAYCASTER_DEBIAN_PYTHON AND no_matplotlib EQUAL 0)
@@ -28,5 +29,5 @@ if(RAYCASTER_DEBIAN_PYTHON AND no_matplotlib EQUAL 0)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.cmake)
   set_tests_properties(timing_smoke_plots PROPERTIES LABELS timing TIMEOUT 300)
 else()
-  message(STATUS "python3-matplotlib not found for /usr/bin/python3: the plotting smoke test is skipped")
+  message(STATUS "python3-matplotlib or python3-reportlab not found for /usr/bin/python3: the plotting smoke test is skipped")
 endif()
