@@ -29,6 +29,11 @@ foreach(label unit references conformance hard_cases cli timing)
   endforeach()
 endforeach()
 
+# The reference manifest's SHA-256 comes from nettle.
+pkg_check_modules(NETTLE QUIET IMPORTED_TARGET nettle)
+raycaster_require(NETTLE_FOUND nettle-dev "nettle (SHA-256 for the reference manifest)")
+target_link_libraries(references_test PRIVATE PkgConfig::NETTLE)
+
 # Extra test targets that are not plain GoogleTest files live in their own lists.
 file(GLOB extra_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
 foreach(list ${extra_lists})

@@ -14,6 +14,7 @@
 //     with properties worked out by hand (all black, saturation, symmetry, the
 //     1-pixel-wall leak).
 #include <gtest/gtest.h>
+#include <nettle/sha2.h>
 
 #include <array>
 #include <cstdint>
@@ -36,83 +37,32 @@ namespace fs = std::filesystem;
 const fs::path kImages = fs::path(RAYCASTER_SOURCE_DIR) / "images";
 
 // ----------------------------------------------------------------------- sha256
-// SHA-256 as FIPS 180-4 describes it (sections 4.1.2, 4.2.2, 5.1.1, 6.2), written
-// here so the test needs no crypto library. Only used on small images.
-
-std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+// SHA-256 from nettle (Debian nettle-dev), as lowercase hex.
 
 std::string sha256_hex(const std::vector<std::uint8_t>& message) {
-    // The first 32 bits of the fractional parts of the cube roots of the first 64 primes.
-    static constexpr std::array<std::uint32_t, 64> k = {
-        0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
-        0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
-        0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
-        0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
-        0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-        0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
-        0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-        0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
-    // The first 32 bits of the fractional parts of the square roots of the first 8 primes.
-    std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                      0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-
-    // Padding: a 1 bit, zeros up to 56 mod 64 bytes, then the bit length, big-endian.
-    std::vector<std::uint8_t> data = message;
-    const std::uint64_t bit_length = static_cast<std::uint64_t>(message.size()) * 8;
-    data.push_back(0x80);
-    while (data.size() % 64 != 56) data.push_back(0);
-    for (int shift = 56; shift >= 0; shift -= 8) data.push_back(static_cast<std::uint8_t>(bit_length >> shift));
-
-    for (std::size_t block = 0; block < data.size(); block += 64) {
-        std::array<std::uint32_t, 64> w{};
-        for (int t = 0; t < 16; ++t) {
-            const std::uint8_t* p = &data[block + 4 * static_cast<std::size_t>(t)];
-            w[t] = (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
-        }
-        for (int t = 16; t < 64; ++t) {
-            const std::uint32_t s0 = rotr(w[t - 15], 7) ^ rotr(w[t - 15], 18) ^ (w[t - 15] >> 3);
-            const std::uint32_t s1 = rotr(w[t - 2], 17) ^ rotr(w[t - 2], 19) ^ (w[t - 2] >> 10);
-            w[t] = w[t - 16] + s0 + w[t - 7] + s1;
-        }
-        std::uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6], hh = h[7];
-        for (int t = 0; t < 64; ++t) {
-            const std::uint32_t big_s1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
-            const std::uint32_t ch = (e & f) ^ (~e & g);
-            const std::uint32_t t1 = hh + big_s1 + ch + k[t] + w[t];
-            const std::uint32_t big_s0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
-            const std::uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
-            const std::uint32_t t2 = big_s0 + maj;
-            hh = g, g = f, f = e, e = d + t1, d = c, c = b, b = a, a = t1 + t2;
-        }
-        h[0] += a, h[1] += b, h[2] += c, h[3] += d, h[4] += e, h[5] += f, h[6] += g, h[7] += hh;
-    }
+    sha256_ctx context;
+    sha256_init(&context);
+    sha256_update(&context, message.size(), message.data());
+    std::array<std::uint8_t, SHA256_DIGEST_SIZE> digest{};
+    sha256_digest(&context, digest.size(), digest.data());
     static constexpr char kHex[] = "0123456789abcdef";
     std::string out;
-    for (std::uint32_t word : h) {
-        for (int shift = 28; shift >= 0; shift -= 4) out.push_back(kHex[(word >> shift) & 0xF]);
+    for (const std::uint8_t byte : digest) {
+        out.push_back(kHex[byte >> 4]);
+        out.push_back(kHex[byte & 0xF]);
     }
     return out;
 }
 
 std::vector<std::uint8_t> bytes_of(const std::string& s) { return {s.begin(), s.end()}; }
 
-// Known answers: the first three are FIPS 180-4's own examples (NIST's "SHA256.pdf"
-// example values); the padding edge cases (55, 56 and 64 bytes: one block, the
-// length spilling into a second block, exactly one block of data) were computed with
-// Python's hashlib, an independent implementation.
+// The hex wrapper around nettle, on FIPS 180-4's own examples (NIST's "SHA256.pdf"
+// example values): the digest's bytes in order, each as two lowercase digits.
 TEST(Sha256, KnownAnswers) {
     EXPECT_EQ(sha256_hex({}), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
     EXPECT_EQ(sha256_hex(bytes_of("abc")), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
     EXPECT_EQ(sha256_hex(bytes_of("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq")),
               "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-    EXPECT_EQ(sha256_hex(bytes_of(std::string(55, 'a'))),
-              "9f4390f8d30c2dd92ec9f095b65e2b9ae9b0a925a5258e241c9f1e910f734318");
-    EXPECT_EQ(sha256_hex(bytes_of(std::string(56, 'a'))),
-              "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
-    EXPECT_EQ(sha256_hex(bytes_of(std::string(64, 'a'))),
-              "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
-    EXPECT_EQ(sha256_hex(bytes_of(std::string(1000000, 'a'))),
-              "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 // The bytes the manifest hashes: r, g, b of each pixel, row-major, nothing else.
