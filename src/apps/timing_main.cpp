@@ -206,7 +206,8 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
                 lights = place(c.size.width, c.size.height);
                 std::vector<PixelLocation> at;
                 for (const Light& light : lights) at.push_back(light.position);
-                const SceneSpec spec{c.size.width, c.size.height, c.density, options.seed};
+                const SceneSpec spec{
+                    .width = c.size.width, .height = c.size.height, .density = c.density, .seed = options.seed};
                 scene = generate_scene(spec, at);
             }
         } catch (const std::invalid_argument& e) {  // an unreadable scene file, a bad light count
@@ -220,12 +221,16 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
 
         std::vector<Measured> measured;
         for (const PlannedRun& r : p.runs) {
-            measured.push_back({"course", r.engine, r.threads, r.column_chunk, true, true, options.reps});
+            measured.push_back({.renderer = "course",
+                                .engine = r.engine,
+                                .threads = r.threads,
+                                .column_chunk = r.column_chunk,
+                                .reps = options.reps});
         }
         for (const Peer peer : p.peers) {
-            if (peer == Peer::naive) measured.push_back({"naive", Engine::sequential, 1, 0, true, false, naive_reps});
+            if (peer == Peer::naive) measured.push_back({.renderer = "naive", .prune = false, .reps = naive_reps});
             if (peer == Peer::libtcod) {
-                measured.push_back({"libtcod", Engine::sequential, 1, 0, false, true, options.reps});
+                measured.push_back({.renderer = "libtcod", .library = false, .reps = options.reps});
             }
         }
 
@@ -303,8 +308,8 @@ int run_sum_lab(const TimingOptions& options, CsvWriter& csv) {
         std::string mode;
         int threads;
     };
-    std::vector<Variant> variants = {{"sequential", 1}};
-    for (const int t : options.sum_threads) variants.push_back({"parallel", t});
+    std::vector<Variant> variants = {{.mode = "sequential", .threads = 1}};
+    for (const int t : options.sum_threads) variants.push_back({.mode = "parallel", .threads = t});
     Progress progress(variants.size() * static_cast<std::size_t>(options.warmup + options.reps), options.progress);
     bool all_correct = true;
     const auto once = [&](const Variant& v, double& seconds) {
