@@ -225,7 +225,10 @@ int run(int argc, char** argv) {
         ->check(CLI::IsMember({"course", "exact", "fast"}));
     app.add_option("--shading", shading_text, "course (default) or precise")
         ->check(CLI::IsMember({"course", "precise"}));
-    app.add_option("--samples", samples, "N: N x N samples per pixel (needs --visibility exact)");
+    // Read by the shared parser (decimal only: CLI11's own would take 0x3 and 010 as hex and octal); the
+    // range is validate()'s.
+    app.add_option("--samples", samples, "N: N x N samples per pixel (needs --visibility exact)")
+        ->transform(apps::integer_in(0, std::numeric_limits<int>::max()).description(""));
 
     long threads = 1;
     std::int64_t max_pixels = kDefaultMaxPixels;

@@ -85,7 +85,8 @@ TEST_F(CliModes, FlagsRenderWhatTheLibraryRenders) {
 TEST_F(CliModes, ContradictionsAndBadValuesAreUsageErrors) {
     for (const std::string flags :
          {"--samples 2", "--visibility fast --samples 4", "--quality draft --samples 2", "--visibility bogus",
-          "--shading exact", "--quality best", "--samples 0", "--samples 65", "--samples x"}) {
+          "--shading exact", "--quality best", "--samples 0", "--samples 65", "--samples x",
+          "--visibility exact --samples 0x3", "--visibility exact --samples -2"}) {
         EXPECT_EQ(run(flags), 2) << flags;
         EXPECT_FALSE(fs::exists(out())) << flags;
     }
