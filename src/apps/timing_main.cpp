@@ -10,7 +10,7 @@
 // of biasing one.
 //
 // Exit codes: 0 success; 1 a render failed or a library render differed from the
-// course-exact image; 2 bad usage, or a part that is not built.
+// course-exact image; 2 bad usage (CLI11's message), or a part that is not built.
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,11 +19,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "apps/accuracy.hpp"
 #include "apps/scene_generator.hpp"
 #include "apps/timing_csv.hpp"
 #include "apps/timing_options.hpp"
@@ -32,9 +34,6 @@
 #include "raycaster/png.hpp"
 #include "raycaster/render.hpp"
 
-#ifdef RAYCASTER_HAVE_ACCURACY
-#include "apps/accuracy.hpp"
-#endif
 
 namespace {
 
@@ -120,12 +119,11 @@ struct Outcome {
 Outcome render_once(const Measured& m, const Image& scene, const std::vector<Light>& lights) {
     Outcome o;
     if (m.library) {
-        RenderOptions options;
-        options.engine = m.engine;
-        options.max_threads = m.threads;
-        options.prune = m.prune;
-        options.visibility = m.visibility;
-        options.column_chunk = m.column_chunk;
+        const RenderOptions options{.engine = m.engine,
+                                    .max_threads = m.threads,
+                                    .column_chunk = m.column_chunk,
+                                    .prune = m.prune,
+                                    .visibility = m.visibility};
         RenderStats stats;
         o.seconds = seconds_of([&] { o.image = render(scene, lights, options, &stats); });
         o.stats = stats;
@@ -214,7 +212,8 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
                 lights = place(c.size.width, c.size.height);
                 std::vector<PixelLocation> at;
                 for (const Light& light : lights) at.push_back(light.position);
-                const SceneSpec spec{c.size.width, c.size.height, c.density, options.seed};
+                const SceneSpec spec{
+                    .width = c.size.width, .height = c.size.height, .density = c.density, .seed = options.seed};
                 scene = generate_scene(spec, at);
             }
         } catch (const std::invalid_argument& e) {  // an unreadable scene file, a bad light count
@@ -326,8 +325,8 @@ int run_sum_lab(const TimingOptions& options, CsvWriter& csv) {
         std::string mode;
         int threads;
     };
-    std::vector<Variant> variants = {{"sequential", 1}};
-    for (const int t : options.sum_threads) variants.push_back({"parallel", t});
+    std::vector<Variant> variants = {{.mode = "sequential", .threads = 1}};
+    for (const int t : options.sum_threads) variants.push_back({.mode = "parallel", .threads = t});
     Progress progress(variants.size() * static_cast<std::size_t>(options.warmup + options.reps), options.progress);
     bool all_correct = true;
     const auto once = [&](const Variant& v, double& seconds) {
@@ -366,31 +365,23 @@ int run_sum_lab(const TimingOptions& options, CsvWriter& csv) {
 }
 
 int run(int argc, char** argv) {
-    const std::vector<std::string> args(argv + 1, argv + argc);
     TimingOptions options;
+    const std::unique_ptr<CLI::App> app = timing_app(options);
     try {
-        options = parse_timing_options(args);
-    } catch (const std::invalid_argument& e) {
-        std::cerr << "timing: error: " << e.what() << "\n";
-        return kExitUsage;
+        app->parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app->exit(e) == 0 ? 0 : kExitUsage;  // --help prints the help and exits 0
     }
-    if (options.mode == TimingOptions::Mode::help) {
-        std::cout << timing_usage();
-        return 0;
-    }
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    std::vector<std::string> command = {"timing"};
+    command.insert(command.end(), args.begin(), args.end());
     if (options.mode == TimingOptions::Mode::accuracy) {
-#ifdef RAYCASTER_HAVE_ACCURACY
         try {
-            return run_accuracy_study(options.csv, options.seed, options.reps);
+            return run_accuracy_study(options.csv, options.seed, options.reps, current_context(command));
         } catch (const std::exception& e) {
             std::cerr << "timing: error: accuracy study: " << e.what() << "\n";
             return kExitFailure;
         }
-#else
-        std::cerr << "timing: error: --accuracy: the accuracy study is not built into this timing "
-                     "(src/apps/accuracy.cpp is absent)\n";
-        return kExitUsage;
-#endif
     }
     if (std::find(options.peers.begin(), options.peers.end(), Peer::libtcod) != options.peers.end() &&
         !libtcod_peer_built()) {
@@ -412,8 +403,6 @@ int run(int argc, char** argv) {
     CsvWriter csv(out, sum ? std::vector<std::string>{"mode", "threads", "elements", "rep", "seconds", "sum",
                                                       "expected", "correct"}
                            : kSweepColumns);
-    std::vector<std::string> command = {"timing"};
-    command.insert(command.end(), args.begin(), args.end());
     write_context(csv, current_context(command));
     const int code = sum ? run_sum_lab(options, csv) : run_sweeps(options, csv);
     out.flush();
