@@ -58,7 +58,6 @@ add_library(raycaster STATIC
   src/kernel_modes.cpp
   src/quality.cpp
   src/visibility/exact.cpp
-  src/visibility/fast.cpp
   src/visibility/sweep.cpp)
 add_library(raycaster::raycaster ALIAS raycaster)
 target_include_directories(raycaster

@@ -11,7 +11,6 @@
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
 #include "visibility/exact.hpp"
-#include "visibility/fast.hpp"
 #include "visibility/sweep.hpp"
 
 namespace raycaster::detail {
@@ -148,7 +147,6 @@ SamplePattern make_pattern(int n, double radius) {
 struct ModesSetup final : LightSetup {
     LightPlan plan;
     std::optional<SamplePattern> pattern;  // sampled lights only
-    std::optional<FastVisibility> fast;    // fast visibility over the whole reach, when obstacles exist
     std::optional<LitPixels> lit;        // course or exact visibility over the whole reach, with pruning
 };
 
@@ -206,8 +204,8 @@ LightPlan ModesKernel::light_plan(const PreparedLight& prepared) const {
     const Light& light = prepared.light;
     const Box image = obstacles_.bounds();
     LightPlan p;
-    // Area lights and sub-pixel samples exist only for exact visibility; course and
-    // fast visibility treat every light as a point at its pixel's centre.
+    // Area lights and sub-pixel samples exist only for exact visibility; course
+    // visibility treats every light as a point at its pixel's centre.
     p.sampled = options_.visibility == Visibility::exact && (options_.samples > 1 || light.radius > 0);
     if (!options_.prune) {
         p.max_d2 = std::numeric_limits<std::int64_t>::max();
@@ -262,8 +260,6 @@ std::unique_ptr<const LightSetup> ModesKernel::plan(const PreparedLight& light, 
     if (setup->plan.max_d2 < 0) return setup;
     if (setup->plan.sampled) {
         setup->pattern.emplace(make_pattern(options_.samples, light.light.radius));
-    } else if (options_.visibility == Visibility::fast && obstacles_.any()) {
-        setup->fast.emplace(obstacles_, light.light.position, setup->plan.reach, options_.prune);
     } else if (options_.prune && obstacles_.any()) {
         SweepCounts counts;
         setup->lit.emplace(sweep_visibility(obstacles_, light.light.position, setup->plan.reach, setup->plan.max_d2,
@@ -308,28 +304,16 @@ void ModesKernel::light_cell(const PreparedLight& light, const LightSetup* setup
     const auto add = [&light](std::int64_t d2, Cell& sum) {
         add_light(sum, light.light.color, std::exp(-static_cast<double>(d2) / light.light.strength));
     };
-    switch (options_.visibility) {
-        case Visibility::course:
-        case Visibility::exact:
-            if (!options_.prune) {
-                light_point(light, p, EveryPair(obstacles_, from, options_.visibility), box, acc, stats);
-            } else if (shared && shared->lit) {
-                accumulate_runs(*shared->lit, box, from, p.max_d2, acc, stats, add);
-            } else {  // only this region's pixels
-                SweepCounts counts;
-                const LitPixels own =
-                    sweep_visibility(obstacles_, from, box, p.max_d2, sweep_model(options_.visibility), counts);
-                add_sweep_counts(stats, counts);
-                accumulate_runs(own, box, from, p.max_d2, acc, stats, add);
-            }
-            return;
-        case Visibility::fast:
-            if (shared && shared->fast) {
-                light_point(light, p, *shared->fast, box, acc, stats);
-            } else {  // only this region's share of the field (plus the way to the light)
-                light_point(light, p, FastVisibility(obstacles_, from, box, options_.prune), box, acc, stats);
-            }
-            return;
+    if (!options_.prune) {
+        light_point(light, p, EveryPair(obstacles_, from, options_.visibility), box, acc, stats);
+    } else if (shared && shared->lit) {
+        accumulate_runs(*shared->lit, box, from, p.max_d2, acc, stats, add);
+    } else {  // only this region's pixels
+        SweepCounts counts;
+        const LitPixels own =
+            sweep_visibility(obstacles_, from, box, p.max_d2, sweep_model(options_.visibility), counts);
+        add_sweep_counts(stats, counts);
+        accumulate_runs(own, box, from, p.max_d2, acc, stats, add);
     }
 }
 

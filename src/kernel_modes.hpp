@@ -1,13 +1,15 @@
-// The accuracy modes (issue 4) as one Kernel: exact, fast or course visibility;
-// course (8-bit per light) or precise (fixed point, rounded once) shading; N x N
-// stratified samples per pixel; area lights of a given radius.
+// The accuracy modes that the 8-bit kernel (kernel.hpp) does not cover, as one
+// Kernel: precise shading (fixed point, rounded once) under course or exact
+// visibility, N x N stratified samples per pixel, and area lights of a given radius.
+// (Course shading of point lights at one sample, under either visibility, is
+// CourseKernel's.)
 //
 // What a render does is planned once per light (LightPlan), so that a scene only
 // pays for what it calls for:
 //   - no obstacles in the scene: no visibility work at all, every open pixel in
 //     reach is lit;
 //   - samples == 1 and radius == 0: one centre-to-centre pair per pixel, decided by
-//     the chosen strategy (src/visibility/), no sampling code runs;
+//     the visibility sweep (visibility/sweep.hpp), no sampling code runs;
 //   - otherwise: sampled pairs, each decided by the exact rule on sub-pixel points.
 //
 // Sampling. A pixel's N x N samples sit at the centres of an N x N grid over the
@@ -20,7 +22,7 @@
 // coordinates, so no sample ever lies on a cell boundary; each segment is then
 // decided by exact_segment_clear (integers only). The falloff is averaged over the
 // visible pairs, exp(-d^2 / strength) with d between the two sample points.
-// Course and fast visibility treat every light as a point (radius ignored) and need
+// Course visibility treats every light as a point (radius ignored) and needs
 // samples == 1.
 //
 // Determinism: every (pixel, light) contribution is computed from start to end by
@@ -96,7 +98,7 @@ public:
     Box reach(const PreparedLight& light) const override;
     void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
     // The per-light work shared by every region: the plan, the sample pattern, and
-    // for fast visibility the field over the light's whole reach.
+    // for one sample per pixel the sweep's lit pixels over the light's whole reach.
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;
     void light(const PreparedLight& light, const LightSetup* setup, Box region, LightBuffer& buf,
                RenderStats& stats) const override;

@@ -6,18 +6,16 @@
 namespace raycaster {
 
 Quality parse_quality(std::string_view name) {
-    if (name == "draft") return Quality::draft;
     if (name == "course") return Quality::course;
     if (name == "exact") return Quality::exact;
     if (name == "fine") return Quality::fine;
     if (name == "ultra") return Quality::ultra;
     throw std::invalid_argument("unknown quality '" + std::string(name) +
-                                "' (expected draft, course, exact, fine or ultra)");
+                                "' (expected course, exact, fine or ultra)");
 }
 
 std::string_view quality_name(Quality q) {
     switch (q) {
-        case Quality::draft: return "draft";
         case Quality::course: return "course";
         case Quality::exact: return "exact";
         case Quality::fine: return "fine";
@@ -34,7 +32,6 @@ void apply_quality(Quality q, RenderOptions& options) {
     };
     Preset p{Visibility::course, Shading::course, 1};
     switch (q) {
-        case Quality::draft: p = {Visibility::fast, Shading::course, 1}; break;
         case Quality::course: p = {Visibility::course, Shading::course, 1}; break;
         case Quality::exact: p = {Visibility::exact, Shading::precise, 1}; break;
         case Quality::fine: p = {Visibility::exact, Shading::precise, 4}; break;

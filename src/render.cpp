@@ -24,8 +24,7 @@ Engine parse_engine(std::string_view name) {
 Visibility parse_visibility(std::string_view name) {
     if (name == "course") return Visibility::course;
     if (name == "exact") return Visibility::exact;
-    if (name == "fast") return Visibility::fast;
-    throw std::invalid_argument("unknown visibility '" + std::string(name) + "' (expected course, exact or fast)");
+    throw std::invalid_argument("unknown visibility '" + std::string(name) + "' (expected course or exact)");
 }
 
 Shading parse_shading(std::string_view name) {
@@ -38,7 +37,6 @@ std::string_view visibility_name(Visibility v) {
     switch (v) {
         case Visibility::course: return "course";
         case Visibility::exact: return "exact";
-        case Visibility::fast: return "fast";
     }
     return "unknown";
 }
@@ -83,7 +81,7 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     validate(scene, lights, options);
     // Course shading of point lights with one sample, under course or exact
     // visibility: the 8-bit kernel with the sweep. Everything else (precise shading,
-    // samples, area lights, fast visibility): the modes kernel.
+    // samples, area lights): the modes kernel.
     const bool points = std::none_of(lights.begin(), lights.end(), [](const Light& l) { return l.radius > 0; });
     const bool eight_bit = options.shading == Shading::course && options.samples == 1 &&
                            (options.visibility == Visibility::course ||

@@ -4,7 +4,6 @@
 //
 // | preset  | visibility | shading | samples | what it is for                                      |
 // |---------|------------|---------|---------|-----------------------------------------------------|
-// | draft   | fast       | course  | 1       | previews: O(1) per pixel per light, approximate      |
 // | course  | course     | course  | 1       | the course's reference model, bit for bit (default)  |
 // | exact   | exact      | precise | 1       | exact centre-to-centre shadows, faint lights kept    |
 // | fine    | exact      | precise | 4       | 4 x 4 samples: anti-aliased edges, soft area lights  |
@@ -20,9 +19,9 @@
 
 namespace raycaster {
 
-enum class Quality { draft, course, exact, fine, ultra };
+enum class Quality { course, exact, fine, ultra };
 
-// "draft", "course", "exact", "fine" or "ultra". Throws std::invalid_argument
+// "course", "exact", "fine" or "ultra". Throws std::invalid_argument
 // naming the value and the accepted names otherwise.
 Quality parse_quality(std::string_view name);
 std::string_view quality_name(Quality q);

@@ -26,7 +26,6 @@ std::string_view engine_name(Engine engine);
 enum class Visibility {
     course,  // the course's walk, bit for bit (the default)
     exact,   // the open segment between pixel centres crosses no obstacle interior
-    fast,    // an O(1)-per-pixel approximation
 };
 
 // How contributions are summed.

@@ -17,7 +17,6 @@
 // Lights keep their 3 x 3 block open.
 //
 // Modes (visibility / shading / samples; "points" = every light's radius set to 0):
-//   fast           fast / course / 1, points
 //   course         course / course / 1, points (the course model)
 //   exact          exact / course / 1, points
 //   exact+precise  exact / precise / 1, points
@@ -209,7 +208,6 @@ struct Mode {
 
 const std::vector<Mode>& study_modes() {
     static const std::vector<Mode> modes = {
-        {"fast", Visibility::fast, Shading::course, 1, false},
         {"course", Visibility::course, Shading::course, 1, false},
         {"exact", Visibility::exact, Shading::course, 1, false},
         {"exact+precise", Visibility::exact, Shading::precise, 1, false},

@@ -222,10 +222,10 @@ int run(int argc, char** argv) {
     // Accuracy modes (issue 4): --quality sets all three, explicit flags override it.
     std::string quality_text, visibility_text, shading_text;
     int samples = 1;
-    app.add_option("--quality", quality_text, "Preset: draft, course, exact, fine or ultra")
-        ->check(CLI::IsMember({"draft", "course", "exact", "fine", "ultra"}));
-    app.add_option("--visibility", visibility_text, "course (default), exact or fast")
-        ->check(CLI::IsMember({"course", "exact", "fast"}));
+    app.add_option("--quality", quality_text, "Preset: course, exact, fine or ultra")
+        ->check(CLI::IsMember({"course", "exact", "fine", "ultra"}));
+    app.add_option("--visibility", visibility_text, "course (default) or exact")
+        ->check(CLI::IsMember({"course", "exact"}));
     app.add_option("--shading", shading_text, "course (default) or precise")
         ->check(CLI::IsMember({"course", "precise"}));
     // Read by the shared parser (decimal only: CLI11's own would take 0x3 and 010 as hex and octal); the

@@ -68,9 +68,8 @@ TEST_F(CliModes, FlagsRenderWhatTheLibraryRenders) {
     };
     const std::vector<Case> cases = {
         {"--visibility exact", with(Visibility::exact, Shading::course, 1)},
-        {"--visibility fast --shading precise", with(Visibility::fast, Shading::precise, 1)},
+        {"--visibility course --shading precise", with(Visibility::course, Shading::precise, 1)},
         {"--visibility exact --shading precise --samples 3", with(Visibility::exact, Shading::precise, 3)},
-        {"--quality draft", quality_options(Quality::draft)},
         {"--quality fine", quality_options(Quality::fine)},
         {"--quality fine --samples 2", with(Visibility::exact, Shading::precise, 2)},
         {"--quality exact --shading course", with(Visibility::exact, Shading::course, 1)},
@@ -84,7 +83,7 @@ TEST_F(CliModes, FlagsRenderWhatTheLibraryRenders) {
 
 TEST_F(CliModes, ContradictionsAndBadValuesAreUsageErrors) {
     for (const std::string flags :
-         {"--samples 2", "--visibility fast --samples 4", "--quality draft --samples 2", "--visibility bogus",
+         {"--samples 2", "--visibility fast", "--quality draft", "--visibility course --samples 4", "--visibility bogus",
           "--shading exact", "--quality best", "--samples 0", "--samples 65", "--samples x",
           "--visibility exact --samples 0x3", "--visibility exact --samples -2"}) {
         EXPECT_EQ(run(flags), 2) << flags;

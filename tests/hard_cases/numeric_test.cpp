@@ -34,8 +34,6 @@ std::vector<NamedMode> all_modes() {
     };
     m.push_back({"course", make(Visibility::course, Shading::course, 1)});
     m.push_back({"course+precise", make(Visibility::course, Shading::precise, 1)});
-    m.push_back({"fast", make(Visibility::fast, Shading::course, 1)});
-    m.push_back({"fast+precise", make(Visibility::fast, Shading::precise, 1)});
     m.push_back({"exact", make(Visibility::exact, Shading::course, 1)});
     m.push_back({"exact+precise", make(Visibility::exact, Shading::precise, 1)});
     m.push_back({"exact+course samples 3", make(Visibility::exact, Shading::course, 3)});
@@ -263,8 +261,8 @@ TEST(BrightLights, TwoHundredSaturateToExactly255) {
     }
 }
 
-// 1 x N and N x 1: a wall cell at y = 20 in a 1 x 50 column, light at y = 5. Exact
-// and fast: pixels 0..19 lit, 20 black (solid), 21..49 dark (the segment from 5.5 to
+// 1 x N and N x 1: a wall cell at y = 20 in a 1 x 50 column, light at y = 5. Exact:
+// pixels 0..19 lit, 20 black (solid), 21..49 dark (the segment from 5.5 to
 // y + 0.5 crosses cell 20's interior). Course: the walk stops on entering the 3 x 3
 // block around P, so the wall never blocks pixel 21 (the course's 1-px leak), and
 // blocks 22..49.
@@ -326,8 +324,7 @@ TEST(Quality, PresetsMatchTheTable) {
         Shading s;
         int n;
     };
-    const Row table[] = {{"draft", Visibility::fast, Shading::course, 1},
-                         {"course", Visibility::course, Shading::course, 1},
+    const Row table[] = {{"course", Visibility::course, Shading::course, 1},
                          {"exact", Visibility::exact, Shading::precise, 1},
                          {"fine", Visibility::exact, Shading::precise, 4},
                          {"ultra", Visibility::exact, Shading::precise, 16}};

@@ -11,7 +11,6 @@
 #include "raycaster/render.hpp"
 #include "test_support.hpp"
 #include "visibility/exact.hpp"
-#include "visibility/fast.hpp"
 
 namespace raycaster {
 namespace {
@@ -26,7 +25,6 @@ RenderOptions mode(Visibility v, Shading s, int n = 1) {
 // pattern is fixed in the image's orientation).
 std::vector<RenderOptions> symmetric_modes() {
     return {mode(Visibility::exact, Shading::course), mode(Visibility::exact, Shading::precise),
-            mode(Visibility::fast, Shading::course), mode(Visibility::fast, Shading::precise),
             mode(Visibility::exact, Shading::precise, 2)};
 }
 
@@ -107,8 +105,7 @@ TEST(Engines, AllAgreeInEveryMode) {
     hard::Rng rng(14);
     const int scenes = hard::scaled(60);
     const std::vector<RenderOptions> modes = {
-        mode(Visibility::course, Shading::precise),  mode(Visibility::fast, Shading::course),
-        mode(Visibility::fast, Shading::precise),    mode(Visibility::exact, Shading::course),
+        mode(Visibility::course, Shading::precise),  mode(Visibility::exact, Shading::course),
         mode(Visibility::exact, Shading::precise),   mode(Visibility::exact, Shading::course, 3),
         mode(Visibility::exact, Shading::precise, 4)};
     for (int s = 0; s < scenes; ++s) {
@@ -146,7 +143,7 @@ TEST(Structure, NoVisibilityWorkWithoutObstaclesNoSamplingWithoutSamples) {
     const Image open(20, 15, kWhite);
     const std::vector<Light> lights = {hard::light_at(3, 4, kWhite, 80), hard::light_at(15, 9, {10, 200, 30}, 40, 2.0)};
     for (const RenderOptions& o :
-         {mode(Visibility::exact, Shading::precise), mode(Visibility::fast, Shading::course),
+         {mode(Visibility::exact, Shading::precise), mode(Visibility::exact, Shading::course),
           mode(Visibility::course, Shading::precise), mode(Visibility::exact, Shading::precise, 4)}) {
         RenderStats st;
         render(open, lights, o, &st);
@@ -166,65 +163,6 @@ TEST(Structure, NoVisibilityWorkWithoutObstaclesNoSamplingWithoutSamples) {
     render(walled, point, mode(Visibility::exact, Shading::precise, 3), &sampled);
     EXPECT_GT(sampled.walks, 9 * (sampled.pairs_considered - sampled.clear_boxes) / 2)
         << "9 samples per pair not cleared by the box test";
-}
-
-// Fast visibility, by hand. From L = (0, 0) to P = (4, 2) the centre line meets
-// column 3 at y = 2 * 3 / 4 = 1.5: halfway between rows 1 and 2. To (3, 3) it runs
-// through the diagonal neighbour (2, 2) alone.
-TEST(Fast, PredecessorsByHand) {
-    auto p = detail::fast_predecessors({0, 0}, {4, 2});
-    EXPECT_EQ(p.a, (PixelLocation{3, 1}));
-    EXPECT_EQ(p.b, (PixelLocation{3, 2}));
-    EXPECT_EQ(p.weight_b * 2, p.denominator);
-    p = detail::fast_predecessors({0, 0}, {3, 3});
-    EXPECT_EQ(p.a, (PixelLocation{2, 2}));
-    EXPECT_EQ(p.weight_b, 0);
-    p = detail::fast_predecessors({5, 5}, {5, 0});  // straight up
-    EXPECT_EQ(p.a, (PixelLocation{5, 1}));
-    EXPECT_EQ(p.weight_b, 0);
-    p = detail::fast_predecessors({5, 5}, {1, 8});  // |dx| = 4, |dy| = 3: column 2 at y = 5 + 3 * 3 / 4 = 7.25
-    EXPECT_EQ(p.a, (PixelLocation{2, 7}));
-    EXPECT_EQ(p.b, (PixelLocation{2, 8}));
-    EXPECT_EQ(p.weight_b * 4, p.denominator);
-}
-
-// The predecessors by their definition, with the division written out: in the
-// dominant axis the line meets the previous column (row) at a minor offset of
-// n = minor * (major - 1) / major, between rows floor(n) and floor(n) + 1, weight
-// n mod major over major. Every direction up to 70 pixels either way.
-TEST(Fast, PredecessorsMatchTheDivisionFormula) {
-    const PixelLocation l{100, 200};
-    for (int dy = -70; dy <= 70; ++dy) {
-        for (int dx = -70; dx <= 70; ++dx) {
-            if (dx == 0 && dy == 0) continue;
-            const bool x_major = std::abs(dx) >= std::abs(dy);
-            const std::int64_t major = x_major ? std::abs(dx) : std::abs(dy), minor = x_major ? std::abs(dy) : std::abs(dx);
-            const std::int64_t n = minor * (major - 1);
-            const int lead = static_cast<int>(n / major), rem = static_cast<int>(n % major);
-            const int smaj = (x_major ? dx : dy) < 0 ? -1 : 1, smin = (x_major ? dy : dx) < 0 ? -1 : 1;
-            const int back = (x_major ? l.x + dx : l.y + dy) - smaj;  // the previous column (row)
-            const int at = (x_major ? l.y : l.x) + smin * lead, next = rem == 0 ? at : at + smin;
-            const PixelLocation a = x_major ? PixelLocation{back, at} : PixelLocation{at, back};
-            const PixelLocation b = x_major ? PixelLocation{back, next} : PixelLocation{next, back};
-            const auto p = detail::fast_predecessors(l, {l.x + dx, l.y + dy});
-            ASSERT_EQ(p.a, a) << dx << "," << dy;
-            ASSERT_EQ(p.b, b) << dx << "," << dy;
-            ASSERT_EQ(p.weight_b, rem) << dx << "," << dy;
-            ASSERT_EQ(p.denominator, major) << dx << "," << dy;
-        }
-    }
-}
-
-// A wall across the whole scene stops fast visibility completely: every chain of
-// predecessors moves one column (or row) at a time and one row (column) at most, so
-// it cannot pass a full column without entering it.
-TEST(Fast, FullWallBlocksEverything) {
-    Image scene(30, 20, kWhite);
-    for (int y = 0; y < 20; ++y) scene.at(17, y) = kBlack;
-    const Image out = render(scene, {hard::light_at(4, 11, kWhite, 1e6)}, mode(Visibility::fast, Shading::course));
-    for (int y = 0; y < 20; ++y) {
-        for (int x = 0; x < 30; ++x) EXPECT_EQ(out.at(x, y) != kBlack, x < 17) << x << "," << y;
-    }
 }
 
 }  // namespace
