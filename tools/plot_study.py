@@ -629,15 +629,15 @@ def accuracy_findings(acc):
             parts.append(f"{m} (beaten by {', '.join(beaten)})")
         text += "; off it: " + ", ".join(parts)
     text += "."
-    if "fast" in acc.modes and "course" in acc.modes:
-        cheaper = [s for s in acc.scenes if acc.cell("fast", s, "seconds") < acc.cell("course", s, "seconds")]
-        closer = [s for s in acc.scenes if acc.cell("fast", s) < acc.cell("course", s)]
+    if "exact" in acc.modes and "course" in acc.modes:
+        cheaper = [s for s in acc.scenes if acc.cell("exact", s, "seconds") <= acc.cell("course", s, "seconds")]
+        closer = [s for s in acc.scenes if acc.cell("exact", s) < acc.cell("course", s)]
         n = len(acc.scenes)
-        text += (" Fast is " + ("cheaper" if t["fast"] < t["course"] else "dearer") + " than course "
-                 f"(course takes {t['course'] / t['fast']:.2f}x its total time; fast is cheaper on {len(cheaper)} "
-                 f"of {n} scenes) and more accurate on "
+        text += (" Exact visibility (the same sweep as the course model's) takes "
+                 f"{t['exact'] / t['course']:.2f}x the course model's total time (no more on {len(cheaper)} of {n} "
+                 "scenes) and is more accurate on "
                  + (f"all {n} scenes" if len(closer) == n else f"{len(closer)} of {n} scenes")
-                 + " (" + ", ".join(f"{s} {fmt_e(acc.cell('fast', s))} against {fmt_e(acc.cell('course', s))}"
+                 + " (" + ", ".join(f"{s} {fmt_e(acc.cell('exact', s))} against {fmt_e(acc.cell('course', s))}"
                                     for s in acc.scenes) + ").")
     if acc.truth_check:
         worst = max(acc.truth_check.values(), key=lambda r: r["mean_abs_error"])
@@ -646,18 +646,18 @@ def accuracy_findings(acc):
     results = text
 
     A = []
-    if "fast" in e and "course" in e:
-        ratios = {s: acc.cell("course", s) / acc.cell("fast", s) for s in acc.scenes}
+    if "exact" in e and "course" in e:
+        ratios = {s: acc.cell("course", s) / acc.cell("exact", s) for s in acc.scenes}
         top = max(ratios, key=ratios.get)
+        change = t["exact"] / t["course"]
         A.append("The course model walks from the light's pixel corner, so its shadows sit half a pixel off the "
                  "centre-to-centre line, and an obstacle in the 3x3 block around the receiver never blocks, so "
-                 "1-pixel walls leak light into the pixel behind them; fast visibility follows the centre lines and "
-                 f"only blurs edges, so course errs {ratios[top]:.1f}x as much as fast on {top}"
+                 "1-pixel walls leak light into the pixel behind them. Exact visibility has neither flaw: "
+                 f"{fmt_e(e['course'])} to {fmt_e(e['exact'])} "
+                 + (f"in about the same time ({change:.2f}x)" if abs(change - 1) < 0.05 else f"for {change:.2f}x the time")
+                 + f"; course errs {ratios[top]:.1f}x as much as exact on {top}"
                  + (f" ({SCENE_NOTES[top]})" if top in SCENE_NOTES else "")
                  + f", {min(ratios.values()):.2f}x on {min(ratios, key=ratios.get)}, the least.")
-        if "exact" in e:
-            A.append(f"Exact visibility has neither flaw: {fmt_e(e['course'])} to {fmt_e(e['exact'])} for "
-                     f"{t['exact'] / t['course']:.1f}x the course model's time.")
     if "exact" in e and "exact+precise" in e:
         gains = {s: acc.cell("exact", s) - acc.cell("exact+precise", s) for s in acc.scenes}
         change = (t["exact+precise"] / t["exact"] - 1) * 100
@@ -706,8 +706,11 @@ IMPLEMENTATION = (
     "raycaster lights a 2D scene (a PNG whose pixels with r+g+b < 10 are solid) with point lights: a pixel "
     "receives colour x exp(-d^2/strength) from every light whose course walk reaches it, summed per channel with "
     "saturation and shaded by the pixel's own colour. One kernel decides what one light gives to one box of "
-    "pixels; it skips pairs that cannot change the result exactly (beyond the light's reach, already white, "
-    "obstacle pixels, no obstacle near the segment) and walks the rest with the course's float walk. Three "
+    "pixels. It cuts each light's reach exactly (beyond it every contribution truncates to 0) and decides "
+    "visibility by one integer sweep per light and octant: the lit directions are kept as windows between "
+    "rational slopes, narrowed by the obstacle cells the course walk would test, so every pixel is decided "
+    "without a walk except the few rays through an obstacle's corner where the walk's own rounding decides "
+    "(counted as walks in the CSV). Three "
     "schedulers share it: sequential (no threading code), light-parallel (pthreads, each a contiguous share of "
     "the lights added straight into the shared accumulator a band of rows at a time, under that band's pthread "
     "mutex) and column-parallel "
@@ -717,8 +720,7 @@ IMPLEMENTATION = (
 
 IMPLEMENTATION_ACCURACY = (
     "Beyond the course model, options choose exact visibility (the open segment between the two pixel centres, "
-    "decided in integers), fast visibility (O(1) per pixel and light: visibility spread outward from the light, "
-    "interpolated in fixed point), precise shading (every light summed in fixed point, rounded once), N x N "
+    "decided in integers by the same sweep), precise shading (every light summed in fixed point, rounded once), N x N "
     "samples per pixel, and area lights (a radius), sampled for soft shadows.")
 
 SETUP_FIXED = (
