@@ -5,6 +5,10 @@
 #include <limits>
 #include <optional>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
 #include "engines/spans.hpp"
@@ -124,7 +128,7 @@ namespace {
 // With pruning, the sweep decides which pixels the light reaches; a light over many
 // pixels also reads its contribution from steps instead of exp().
 struct CourseSetup final : LightSetup {
-    LitPixels lit;
+    VisibilityMask lit;
     std::optional<FalloffSteps> steps;
 };
 
@@ -134,6 +138,28 @@ constexpr std::int64_t kStepsReceiversPerLevel = 4;
 
 }  // namespace
 
+
+namespace {
+
+// cells[i] = saturating_add(cells[i], add[i]) for i < n: rule 3, sixteen channels
+// at a time where SSE2 is there (its unsigned saturating byte add is rule 3).
+void add_saturating(Color* cells, const Color* add, std::size_t n) {
+    static_assert(sizeof(Color) == 3, "Color is three packed bytes");
+    auto* c = reinterpret_cast<std::uint8_t*>(cells);
+    const auto* a = reinterpret_cast<const std::uint8_t*>(add);
+    const std::size_t bytes = 3 * n;
+    std::size_t i = 0;
+#ifdef __SSE2__
+    for (; i + 16 <= bytes; i += 16) {
+        const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + i));
+        const __m128i y = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(c + i), _mm_adds_epu8(x, y));
+    }
+#endif
+    for (; i < bytes; ++i) c[i] = saturating_add(c[i], a[i]);
+}
+
+}  // namespace
 
 std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& prepared, Box receivers,
                                                         RenderStats& stats) const {
@@ -201,18 +227,37 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
         add_counts(totals, stats);
         return;
     }
-    // With pruning the plan's masks say which pixels are lit (plan_for builds one
+    // With pruning the plan's mask says which pixels are lit (plan_for builds one
     // whenever the light reaches anything), and only those are visited.
     if (plan == nullptr) return;
-    const auto add_runs = [&](auto&& contribution_at) {
-        accumulate_runs(plan->lit, box, from, prepared.max_d2, acc, stats,
-                        [&](std::int64_t d2, Color& sum) { sum = saturating_add(sum, contribution_at(d2)); });
-    };
+    // Each run's contributions into a line, then added to the cells as bytes. Along
+    // a row d^2 falls towards the light's column and rises after it, so the steps'
+    // cursor only ever moves one way in each half.
+    std::vector<Color> line(static_cast<std::size_t>(box.x1 - box.x0));
     if (plan->steps) {
         FalloffSteps::Cursor cursor(*plan->steps);
-        add_runs([&](std::int64_t d2) { return cursor.at(d2); });
+        accumulate_runs(plan->lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
+            const std::int64_t dy = y - from.y;
+            Color* out = line.data() - a;  // out[x] is pixel x
+            const int mid = std::clamp(from.x, a, b);
+            std::int64_t dx = a - from.x, d2 = dx * dx + dy * dy;
+            // The cursor is left where the last run ended: the first read of each
+            // half may move it either way.
+            if (a < mid) cursor.at(d2);
+            for (int x = a; x < mid; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.down(d2);
+            if (mid < b) cursor.at(d2);
+            for (int x = mid; x < b; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
+            add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
+        });
     } else {
-        add_runs([&](std::int64_t d2) { return contribution(light.color, falloff(d2, light.strength)); });
+        accumulate_runs(plan->lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
+            const std::int64_t dy = y - from.y;
+            for (int x = a; x < b; ++x) {
+                const std::int64_t dx = x - from.x;
+                line[static_cast<std::size_t>(x - a)] = contribution(light.color, falloff(dx * dx + dy * dy, light.strength));
+            }
+            add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
+        });
     }
     add_counts(totals, stats);
 }

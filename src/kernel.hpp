@@ -296,53 +296,30 @@ void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box,
 // Adds b's counters into a (the timings and thread count are left alone).
 void add_counts(RenderStats& a, const RenderStats& b);
 
-// Visits the pixels of `box` that `lit` holds, run by run (rows of lit.rows, then
-// columns of lit.columns), calling add(d2, cell) for each; counts pairs_considered,
-// culled_by_radius (pairs beyond max_d2), lit (pairs visited) and shadowed (the rest
-// within max_d2) into stats. `lit` holds only pixels within max_d2; `Lit` is
-// LitPixels (visibility/sweep.hpp; a template so that this header need not include it).
-template <class Lit, class Cell, class Add>
-void accumulate_runs(const Lit& lit, Box box, PixelLocation from, std::int64_t max_d2, Buffer<Cell>& acc,
-                     RenderStats& stats, Add&& add) {
+// Visits the pixels of `box` that `mask` holds, run by run along rows, calling
+// add_run(cells, y, a, b) for each run [a, b) of row y, cells[k] being pixel
+// (a + k, y) of acc; counts pairs_considered, culled_by_radius (pairs beyond
+// max_d2), lit (pairs in runs) and shadowed (the rest within max_d2) into stats.
+// The mask holds only pixels within max_d2; `Mask` is VisibilityMask
+// (visibility/sweep.hpp; a template so that this header need not include it).
+template <class Mask, class Cell, class AddRun>
+void accumulate_runs(const Mask& mask, Box box, PixelLocation from, std::int64_t max_d2, Buffer<Cell>& acc,
+                     RenderStats& stats, AddRun&& add_run) {
     if (box.empty()) return;
-    // The span of line `at` (a row at dy, or a column at dx) within max_d2 and `lo`..`hi`.
-    const auto span = [max_d2](std::int64_t d, int centre, int lo, int hi) -> std::pair<int, int> {
-        const std::int64_t left = max_d2 - d * d;
-        if (left < 0) return {lo, lo};
-        const std::int64_t r = integer_sqrt(left);
-        const int a = static_cast<int>(std::max<std::int64_t>(lo, centre - r));
-        const int b = static_cast<int>(std::min<std::int64_t>(hi, centre + r + 1));
-        return {a, std::max(a, b)};
-    };
     std::uint64_t within = 0, count = 0;
     for (int y = box.y0; y < box.y1; ++y) {
         const std::int64_t dy = y - from.y;
-        const auto [x0, x1] = span(dy, from.x, box.x0, box.x1);
+        const std::int64_t left = max_d2 - dy * dy;
+        if (left < 0) continue;
+        const std::int64_t r = integer_sqrt(left);
+        const int x0 = static_cast<int>(std::max<std::int64_t>(box.x0, from.x - r));
+        const int x1 = static_cast<int>(std::min<std::int64_t>(box.x1, from.x + r + 1));
+        if (x0 >= x1) continue;
         within += static_cast<std::uint64_t>(x1 - x0);
-        if (x0 == x1) continue;
         Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)
-        const std::int64_t dy2 = dy * dy;
-        lit.rows.for_each_run(y, x0, x1, [&](int a, int b) {
+        mask.for_each_run(y, x0, x1, [&](int a, int b) {
             count += static_cast<std::uint64_t>(b - a);
-            for (int x = a; x < b; ++x) {
-                const std::int64_t dx = x - from.x;
-                add(dx * dx + dy2, cells[x - x0]);
-            }
-        });
-    }
-    const std::ptrdiff_t stride = acc.box().x1 - acc.box().x0;
-    for (int x = box.x0; x < box.x1; ++x) {
-        const std::int64_t dx = x - from.x;
-        const auto [y0, y1] = span(dx, from.y, box.y0, box.y1);
-        if (y0 == y1) continue;
-        Cell* cells = &acc.at(x, y0);  // cells[(y - y0) * stride] is pixel (x, y)
-        const std::int64_t dx2 = dx * dx;
-        lit.columns.for_each_run(x, y0, y1, [&](int a, int b) {
-            count += static_cast<std::uint64_t>(b - a);
-            for (int y = a; y < b; ++y) {
-                const std::int64_t dy = y - from.y;
-                add(dx2 + dy * dy, cells[(y - y0) * stride]);
-            }
+            add_run(cells + (a - x0), y, a, b);
         });
     }
     stats.pairs_considered += static_cast<std::uint64_t>(box.area());

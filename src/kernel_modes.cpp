@@ -147,7 +147,7 @@ SamplePattern make_pattern(int n, double radius) {
 struct ModesSetup final : LightSetup {
     LightPlan plan;
     std::optional<SamplePattern> pattern;  // sampled lights only
-    std::optional<LitPixels> lit;        // course or exact visibility over the whole reach, with pruning
+    std::optional<VisibilityMask> lit;    // course or exact visibility over the whole reach, with pruning
 };
 
 SweepModel sweep_model(Visibility v) { return v == Visibility::exact ? SweepModel::exact : SweepModel::course; }
@@ -301,8 +301,13 @@ void ModesKernel::light_cell(const PreparedLight& light, const LightSetup* setup
         light_point(light, p, Unblocked(obstacles_, from, box, options_.prune), box, acc, stats);
         return;
     }
-    const auto add = [&light](std::int64_t d2, Cell& sum) {
-        add_light(sum, light.light.color, std::exp(-static_cast<double>(d2) / light.light.strength));
+    const auto add = [&light, from](Cell* cells, int y, int a, int b) {
+        const std::int64_t dy = y - from.y;
+        for (int x = a; x < b; ++x) {
+            const std::int64_t dx = x - from.x;
+            const auto d2 = static_cast<double>(dx * dx + dy * dy);
+            add_light(cells[x - a], light.light.color, std::exp(-d2 / light.light.strength));
+        }
     };
     if (!options_.prune) {
         light_point(light, p, EveryPair(obstacles_, from, options_.visibility), box, acc, stats);
@@ -310,7 +315,7 @@ void ModesKernel::light_cell(const PreparedLight& light, const LightSetup* setup
         accumulate_runs(*shared->lit, box, from, p.max_d2, acc, stats, add);
     } else {  // only this region's pixels
         SweepCounts counts;
-        const LitPixels own =
+        const VisibilityMask own =
             sweep_visibility(obstacles_, from, box, p.max_d2, sweep_model(options_.visibility), counts);
         add_sweep_counts(stats, counts);
         accumulate_runs(own, box, from, p.max_d2, acc, stats, add);

@@ -29,6 +29,44 @@ void VisibilityMask::set_run(int y, int x0, int x1) {
     row[wb] |= last;
 }
 
+namespace {
+
+// Transposes a 64 x 64 bit matrix in place: bit c of word r swaps with bit r of
+// word c (blocks of 32, 16, ..., 1 swapped across the diagonal in turn).
+void transpose64(std::uint64_t a[64]) {
+    std::uint64_t m = 0x00000000FFFFFFFFull;
+    for (int j = 32; j != 0; j >>= 1, m ^= (m << j)) {
+        for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
+            const std::uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
+            a[k | j] ^= t;
+            a[k] ^= t << j;
+        }
+    }
+}
+
+}  // namespace
+
+void VisibilityMask::merge_transposed(const VisibilityMask& t) {
+    const std::size_t t_words = t.row_bits_ >> 6, words = row_bits_ >> 6;
+    const std::size_t t_rows = static_cast<std::size_t>(t.box_.y1 - t.box_.y0);  // = this width
+    const std::size_t rows = static_cast<std::size_t>(box_.y1 - box_.y0);        // = t's width
+    std::uint64_t block[64];
+    // Block (bx, by): t's rows 64 bx.. (our columns), t's word by (our rows 64 by..).
+    for (std::size_t bx = 0; bx < words; ++bx) {
+        for (std::size_t by = 0; by < t_words; ++by) {
+            bool any = false;
+            for (std::size_t r = 0; r < 64; ++r) {
+                const std::size_t row = bx * 64 + r;
+                block[r] = row < t_rows ? t.words_[row * t_words + by] : 0;
+                any = any || block[r] != 0;
+            }
+            if (!any) continue;
+            transpose64(block);
+            for (std::size_t c = 0; c < 64 && by * 64 + c < rows; ++c) words_[(by * 64 + c) * words + bx] |= block[c];
+        }
+    }
+}
+
 std::uint64_t VisibilityMask::count(Box region) const {
     const Box r = region.intersect(box_);
     std::uint64_t n = 0;
@@ -83,8 +121,9 @@ Window blocked(SweepModel model, std::int64_t c, std::int64_t k) {
 class OctantSweep {
 public:
     OctantSweep(const ObstacleMap& obstacles, PixelLocation light, const Octant& octant, SweepModel model,
-                std::int64_t max_d2, Box targets, LitPixels& lit, SweepCounts& counts)
-        : obstacles_(obstacles), light_(light), o_(octant), model_(model), max_d2_(max_d2), lit_(lit),
+                std::int64_t max_d2, Box targets, VisibilityMask& rows, VisibilityMask& columns,
+                SweepCounts& counts)
+        : obstacles_(obstacles), light_(light), o_(octant), model_(model), max_d2_(max_d2), rows_(rows), columns_(columns),
           counts_(counts) {
         // The targets' extent in local coordinates: i in [i_lo, i_hi], j in [j_lo, j_hi].
         const auto range = [](int lo, int hi, int at, int s, std::int64_t& a, std::int64_t& b) {
@@ -201,8 +240,8 @@ private:
         const PixelLocation p{o_.x(light_, i, j), o_.y(light_, i, j)};
         const auto is_solid = [this](int x, int y) { return obstacles_.solid(x, y); };
         if (!course_visible(light_, p, is_solid, &counts_.walk_steps)) return;
-        if (o_.transposed) lit_.rows.set(p.x, p.y);
-        else lit_.columns.set(p.y, p.x);
+        if (o_.transposed) rows_.set(p.x, p.y);
+        else columns_.set(p.y, p.x);
     }
 
     bool solid(std::int64_t c, std::int64_t k) const {
@@ -214,11 +253,11 @@ private:
         if (o_.transposed) {
             const int y = o_.y(light_, i, j0);
             const int xa = o_.x(light_, i, j0), xb = o_.x(light_, i, j1);
-            lit_.rows.set_run(y, std::min(xa, xb), std::max(xa, xb) + 1);
+            rows_.set_run(y, std::min(xa, xb), std::max(xa, xb) + 1);
         } else {
             const int x = o_.x(light_, i, j0);
             const int ya = o_.y(light_, i, j0), yb = o_.y(light_, i, j1);
-            lit_.columns.set_run(x, std::min(ya, yb), std::max(ya, yb) + 1);
+            columns_.set_run(x, std::min(ya, yb), std::max(ya, yb) + 1);
         }
     }
 
@@ -279,7 +318,8 @@ private:
     Octant o_;
     SweepModel model_;
     std::int64_t max_d2_;
-    LitPixels& lit_;
+    VisibilityMask& rows_;     // the y-major octants' pixels
+    VisibilityMask& columns_;  // the x-major octants' pixels, transposed
     SweepCounts& counts_;
     std::int64_t i_lo_ = 0, i_hi_ = 0, j_lo_ = 0, j_hi_ = 0;
     bool axis_open_ = false;  // course: no solid cell yet on the light's row or column (this octant's side)
@@ -298,13 +338,14 @@ void add_sweep_counts(RenderStats& stats, const SweepCounts& counts) {
     stats.steps += counts.walk_steps;
 }
 
-LitPixels sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets, std::int64_t max_d2,
-                           SweepModel model, SweepCounts& counts) {
+VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets,
+                                std::int64_t max_d2, SweepModel model, SweepCounts& counts) {
     const Box box = targets.intersect(obstacles.bounds());
-    LitPixels lit{.rows = VisibilityMask(box), .columns = VisibilityMask(Box{box.y0, box.x0, box.y1, box.x1})};
+    VisibilityMask lit(box);
     if (box.empty() || max_d2 < 0) return lit;
+    VisibilityMask columns(Box{box.y0, box.x0, box.y1, box.x1});
     // The light's own pixel (no octant holds it) is always reached.
-    if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) lit.rows.set(light.x, light.y);
+    if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) lit.set(light.x, light.y);
     // Eight octants. The light's row belongs to the octants going down (sy = 1),
     // its column to those going right (sx = 1), the diagonals to the x-major ones.
     for (int sy : {1, -1}) {
@@ -315,10 +356,11 @@ LitPixels sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Bo
                                     .transposed = transposed,
                                     .owns_axis = transposed ? sx > 0 : sy > 0,
                                     .owns_diagonal = !transposed};
-                OctantSweep(obstacles, light, octant, model, max_d2, box, lit, counts).run();
+                OctantSweep(obstacles, light, octant, model, max_d2, box, lit, columns, counts).run();
             }
         }
     }
+    lit.merge_transposed(columns);
     return lit;
 }
 

@@ -89,6 +89,10 @@ public:
     // Set pixels of `region` (clipped to the box).
     std::uint64_t count(Box region) const;
 
+    // Sets every pixel (x, y) whose bit (y, x) is set in `transposed`, a mask of the
+    // transposed box.
+    void merge_transposed(const VisibilityMask& transposed);
+
 private:
     std::size_t bit_index(int x, int y) const {
         return static_cast<std::size_t>(y - box_.y0) * row_bits_ + static_cast<std::size_t>(x - box_.x0);
@@ -99,26 +103,16 @@ private:
     std::vector<std::uint64_t> words_;
 };
 
-// The pixels a light reaches, in two masks of disjoint pixels so that every run the
-// sweep emits is a run of bits: the octants whose major axis is y emit rows, kept in
-// `rows`; those whose major axis is x emit columns, kept in `columns`, a mask of the
-// transposed box (its row x holds pixel (x, y) at bit y).
-struct LitPixels {
-    VisibilityMask rows;
-    VisibilityMask columns;
-
-    bool test(int x, int y) const { return rows.test(x, y) || columns.test(y, x); }
-    Box box() const { return rows.box(); }
-};
-
 // The pixels of `targets` (clipped to the image) within squared distance max_d2
-// (>= 0) of `light` that `light` reaches under `model`, set in the returned masks,
-// whose box is `targets` clipped to the image. Pixels within one pixel of the light
+// (>= 0) of `light` that `light` reaches under `model`, set in the returned mask,
+// whose box is `targets` clipped to the image. (The octants whose major axis is x
+// emit columns: they are kept in a transposed mask while sweeping, so that every
+// emitted run is a range of bits, and merged in 64 x 64 blocks at the end.) Pixels within one pixel of the light
 // are always reached; solid pixels may be set too (they shade to black whatever
 // they receive). Reads obstacles only inside the box spanned by the light and the
 // targets, grown by one pixel. Precondition: `light` lies in the image.
-LitPixels sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets, std::int64_t max_d2,
-                           SweepModel model, SweepCounts& counts);
+VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets,
+                                std::int64_t max_d2, SweepModel model, SweepCounts& counts);
 
 // Adds what a sweep did to a render's statistics.
 void add_sweep_counts(RenderStats& stats, const SweepCounts& counts);

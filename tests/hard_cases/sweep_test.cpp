@@ -21,7 +21,7 @@ using detail::SweepModel;
 // Returns the number of mismatches (and reports the first few).
 int compare(const detail::ObstacleMap& map, PixelLocation light, detail::Box targets, std::int64_t max_d2,
             SweepModel model, detail::SweepCounts& counts, const std::string& what) {
-    const detail::LitPixels mask = detail::sweep_visibility(map, light, targets, max_d2, model, counts);
+    const detail::VisibilityMask mask = detail::sweep_visibility(map, light, targets, max_d2, model, counts);
     const auto solid = [&](int x, int y) { return map.solid(x, y); };
     const detail::Box box = targets.intersect(map.bounds());
     int bad = 0;
