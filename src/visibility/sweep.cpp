@@ -179,6 +179,7 @@ private:
     // (near a window's end, or in shadow) are walked. Below it only rays exactly
     // through a lattice corner can differ (see emit_window).
     static constexpr std::int64_t kDriftFree = 3535;
+    enum class Drift { none, unsure, short_of_corners };
 
     // Pixels j in [a, b] (the window's own, a = ceil(lo i), b = floor(hi i)) of step i.
     void emit_window(std::int64_t i, const Window& w, std::int64_t a, std::int64_t b, std::int64_t j_cap) {
@@ -193,18 +194,24 @@ private:
         // the corner of the solid cell that made that end (0 and 1, the octant's own
         // ends, are the axis and the diagonal). The walk passes a corner diagonally
         // when it arrives within its 8e-8 corner tolerance, which also puts it back
-        // on the line exactly; otherwise it passes on one side, and only the walk can
-        // tell which. In local terms its error is this: a major step taken from a
-        // major boundary (a major step right after another, or the first after a
-        // corner) starts 2e-8 past it (walk.hpp's nudge) and ends 2e-8 * slope off
-        // the line; no other step moves it off. From corner to corner, g = gcd(i, j)
-        // apart, there are (i - j) / g + 1 such steps, so it arrives
-        // 2e-8 * (j / i) * ((i - j) / g + 1) off: within the tolerance, with 1e-8 to
-        // spare for rounding, when 2 j (i - j + g) < 7 g i. Then every corner is
-        // passed diagonally, as the window's closed end says.
-        const auto uncertain = [i](std::int64_t j) {
-            const std::int64_t g = std::gcd(i, j);
-            return 2 * j * (i - j + g) >= 7 * g * i;
+        // on the line exactly. In local terms its error is this: a major step taken
+        // from a major boundary (a major step right after another, or the first after
+        // a corner) starts 2e-8 past it (walk.hpp's nudge) and so ends 2e-8 * slope
+        // short on the minor axis; no other step moves it off the line. From corner
+        // to corner, g = gcd(i, j) apart, there are (i - j) / g + 1 such steps, so it
+        // arrives e = 2e-8 * (j / i) * ((i - j) / g + 1) short, the same at every
+        // corner once one is missed (e only grows until a corner is passed
+        // diagonally). So:
+        //   - e < 7e-8 (2 j (i - j + g) < 7 g i): every corner passed diagonally, as
+        //     the window's closed end says: lit;
+        //   - e > 9e-8: every corner passed short, entering the side cell below it
+        //     (local (a, b - 1), whose blocked interval ends at the ray's slope):
+        //     shadowed exactly when a window's lower end is the ray's slope, lit
+        //     when only its upper end is;
+        //   - in between rounding could go either way: the walk decides.
+        const auto drift = [i](std::int64_t j) {
+            const std::int64_t g = std::gcd(i, j), e = 2 * j * (i - j + g);
+            return e < 7 * g * i ? Drift::none : e <= 9 * g * i ? Drift::unsure : Drift::short_of_corners;
         };
         const bool on_lo = w.lo.n * i == a * w.lo.d;
         const bool on_hi = w.hi.n * i == b * w.hi.d;
@@ -214,8 +221,12 @@ private:
             return;
         }
         std::int64_t j0 = std::max(a, j_floor), j1 = std::min(b, j_top);
-        if (on_lo && j0 == a && a <= j1 && uncertain(a)) walk(i, a), ++j0;
-        if (on_hi && j1 == b && b >= j0 && uncertain(b)) walk(i, b), --j1;
+        if (on_lo && j0 == a && a <= j1) {
+            const Drift d = drift(a);
+            if (d == Drift::unsure) walk(i, a);
+            if (d != Drift::none) ++j0;  // walked, or shadowed by the side cell below the corner
+        }
+        if (on_hi && j1 == b && b >= j0 && drift(b) == Drift::unsure) walk(i, b), --j1;
         if (j0 <= j1) emit_run(i, j0, j1);
     }
 
