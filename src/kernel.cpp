@@ -125,10 +125,13 @@ Box CourseKernel::reach(const PreparedLight& light) const { return prune_ ? ligh
 
 namespace {
 
-// With pruning, the sweep decides which pixels the light reaches; a light over many
-// pixels also reads its contribution from steps instead of exp().
+// With pruning, the sweep decides which pixels the light reaches. Rule 2's
+// contribution is read from a table by d^2 when the light's reach holds fewer d^2
+// than it has receivers (a faint light), or from steps over many pixels, and
+// otherwise computed with exp() per pixel.
 struct CourseSetup final : LightSetup {
     VisibilityMask lit;
+    std::vector<Color> by_d2;  // by_d2[d2] for d2 <= max_d2, or empty
     std::optional<FalloffSteps> steps;
 };
 
@@ -169,9 +172,15 @@ std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& pr
     plan->lit = sweep_visibility(obstacles_, prepared.light.position, receivers, prepared.max_d2,
                                  visibility_ == Visibility::exact ? SweepModel::exact : SweepModel::course, counts);
     add_sweep_counts(stats, counts);
-    if (prepared.light.strength <= FalloffSteps::kMaxStrength &&
-        receivers.area() >= kStepsReceiversPerLevel * FalloffSteps::levels(prepared.light.color)) {
-        plan->steps.emplace(prepared.light.color, prepared.light.strength, prepared.max_d2);
+    const Light& light = prepared.light;
+    if (prepared.max_d2 < receivers.area()) {
+        plan->by_d2.resize(static_cast<std::size_t>(prepared.max_d2) + 1);
+        for (std::int64_t d2 = 0; d2 <= prepared.max_d2; ++d2) {
+            plan->by_d2[static_cast<std::size_t>(d2)] = contribution(light.color, falloff(d2, light.strength));
+        }
+    } else if (light.strength <= FalloffSteps::kMaxStrength &&
+               receivers.area() >= kStepsReceiversPerLevel * FalloffSteps::levels(light.color)) {
+        plan->steps.emplace(light.color, light.strength, prepared.max_d2);
     }
     return plan;
 }
@@ -250,11 +259,13 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
             add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
         });
     } else {
+        const Color* table = plan->by_d2.empty() ? nullptr : plan->by_d2.data();
         accumulate_runs(plan->lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
             const std::int64_t dy = y - from.y;
             for (int x = a; x < b; ++x) {
-                const std::int64_t dx = x - from.x;
-                line[static_cast<std::size_t>(x - a)] = contribution(light.color, falloff(dx * dx + dy * dy, light.strength));
+                const std::int64_t dx = x - from.x, d2 = dx * dx + dy * dy;
+                line[static_cast<std::size_t>(x - a)] =
+                    table ? table[d2] : contribution(light.color, falloff(d2, light.strength));
             }
             add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
         });
