@@ -47,7 +47,19 @@ std::string_view shading_name(Shading s);
 // fast or faster everywhere (chunks of 64: 0-3% slower; of 16: about 10%).
 inline constexpr int kDefaultColumnChunk = 0;
 
+// The type of RenderOptions' first member, which makes positional braces such as
+// RenderOptions{Engine::lights, 3} fail to compile: the first value would have to
+// become a NamedFieldsOnly, which nothing converts to (its constructor is explicit,
+// so not even {} does). Name the fields instead:
+// RenderOptions{.engine = Engine::lights, .max_threads = 3}. Positional fields
+// shift silently when one is added in the middle (issue 11: a `false` meant for
+// prune landed in column_chunk).
+struct NamedFieldsOnly {
+    explicit NamedFieldsOnly() = default;
+};
+
 struct RenderOptions {
+    [[no_unique_address]] NamedFieldsOnly named_fields_only{};  // the guard above; never set it
     Engine engine = Engine::sequential;  // which scheduler runs the kernel
     int max_threads = 1;                 // upper bound on threads for the parallel engines; >= 1
     int column_chunk = kDefaultColumnChunk;  // columns engine: 0 gives each thread one

@@ -258,12 +258,20 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
 
         std::vector<Measured> measured;
         for (const PlannedRun& r : p.runs) {
-            measured.push_back({"course", r.engine, r.threads, r.column_chunk, true, true, options.reps});
+            measured.push_back({.renderer = "course",
+                                .engine = r.engine,
+                                .threads = r.threads,
+                                .column_chunk = r.column_chunk,
+                                .library = true,
+                                .prune = true,
+                                .reps = options.reps});
         }
         for (const Peer peer : p.peers) {
-            if (peer == Peer::naive) measured.push_back({"naive", Engine::sequential, 1, 0, true, false, naive_reps});
+            if (peer == Peer::naive) {
+                measured.push_back({.renderer = "naive", .library = true, .prune = false, .reps = naive_reps});
+            }
             if (peer == Peer::libtcod) {
-                measured.push_back({"libtcod", Engine::sequential, 1, 0, false, true, options.reps});
+                measured.push_back({.renderer = "libtcod", .library = false, .reps = options.reps});
             }
         }
 

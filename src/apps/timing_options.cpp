@@ -294,13 +294,13 @@ std::vector<PlannedRun> runs_for(const std::vector<Engine>& engines, const std::
     std::vector<PlannedRun> runs;
     // Sequential first: its image is the reference the others are compared with.
     for (const Engine e : engines) {
-        if (e == Engine::sequential) runs.push_back({e, 1, 0});
+        if (e == Engine::sequential) runs.push_back({.engine = e, .threads = 1, .column_chunk = 0});
     }
     for (const Engine e : engines) {
         if (e == Engine::sequential) continue;
         for (const int t : threads) {
             for (const int chunk : e == Engine::columns ? chunks : std::vector<int>{0}) {
-                const PlannedRun r{e, t, chunk};
+                const PlannedRun r{.engine = e, .threads = t, .column_chunk = chunk};
                 if (std::find(runs.begin(), runs.end(), r) == runs.end()) runs.push_back(r);
             }
         }

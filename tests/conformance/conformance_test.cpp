@@ -42,7 +42,8 @@ void check_all_engines(const std::vector<Case>& cases, std::size_t expected_coun
         const std::vector<Light> lights = load_lights_file(c.lights.string());
         const Image expected = read_png(c.expected.string());
         EXPECT_TRUE(testing::same_image(expected, raycast_sequential(scene, lights))) << "sequential";
-        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {Engine::sequential, 1, false})))
+        EXPECT_TRUE(testing::same_image(
+            expected, render(scene, lights, {.engine = Engine::sequential, .max_threads = 1, .prune = false})))
             << "sequential without pruning";
         const int many = static_cast<int>(std::max<std::size_t>(lights.size(), scene.width())) + 3;
         for (int threads : {1, 2, 3, 7, many}) {
@@ -51,8 +52,7 @@ void check_all_engines(const std::vector<Case>& cases, std::size_t expected_coun
             EXPECT_TRUE(testing::same_image(expected, raycast_parallel_columns(scene, lights, threads)))
                 << "columns engine, " << threads << " threads";
             for (int chunk : {1, 5}) {
-                RenderOptions dealt{Engine::columns, threads};
-                dealt.column_chunk = chunk;
+                const RenderOptions dealt{.engine = Engine::columns, .max_threads = threads, .column_chunk = chunk};
                 EXPECT_TRUE(testing::same_image(expected, render(scene, lights, dealt)))
                     << "columns engine, " << threads << " threads, chunks of " << chunk;
             }

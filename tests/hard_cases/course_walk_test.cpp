@@ -148,7 +148,7 @@ Image run_kernel(const detail::Kernel& kernel, const detail::ObstacleMap& map, c
                  Engine engine, int threads) {
     std::vector<detail::PreparedLight> prepared;
     for (const Light& l : lights) prepared.push_back(detail::prepare_light(l, map.bounds()));
-    const detail::RenderJob job{kernel, map.bounds(), prepared, threads};
+    const detail::RenderJob job{.kernel = kernel, .image = map.bounds(), .lights = prepared, .max_threads = threads};
     RenderStats stats;
     switch (engine) {
         case Engine::sequential: return detail::run_sequential(job, stats);

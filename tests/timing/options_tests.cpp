@@ -149,7 +149,7 @@ TEST(Plan, DefaultSweepsCoverTheStudy) {
     // The threads configuration: sequential once, then lights and columns at 1, 2,
     // 4, 8 and 16 threads: 1 + 5 + 5 runs.
     EXPECT_EQ(plan[0].runs.size(), 11u);
-    EXPECT_EQ(plan[0].runs[0], (PlannedRun{Engine::sequential, 1}));
+    EXPECT_EQ(plan[0].runs[0], (PlannedRun{.engine = Engine::sequential, .threads = 1}));
 }
 
 TEST(Plan, ProductOfTheListsGiven) {
@@ -182,8 +182,10 @@ TEST(Plan, ColumnChunksMultiplyOnlyTheColumnsEngine) {
         make_plan(parse_timing_options({"--threads", "2", "--column-chunks", "0,8"}), 2);
     ASSERT_EQ(plan.size(), 1u);
     // sequential; lights at 2; columns at 2 in blocks, then in chunks of 8.
-    const std::vector<PlannedRun> expected = {
-        {Engine::sequential, 1, 0}, {Engine::lights, 2, 0}, {Engine::columns, 2, 0}, {Engine::columns, 2, 8}};
+    const std::vector<PlannedRun> expected = {{.engine = Engine::sequential, .threads = 1, .column_chunk = 0},
+                                              {.engine = Engine::lights, .threads = 2, .column_chunk = 0},
+                                              {.engine = Engine::columns, .threads = 2, .column_chunk = 0},
+                                              {.engine = Engine::columns, .threads = 2, .column_chunk = 8}};
     EXPECT_EQ(plan[0].runs, expected);
     EXPECT_THROW(parse_timing_options({"--column-chunks", "-1"}), std::invalid_argument);
 }
@@ -192,14 +194,16 @@ TEST(Plan, SequentialIgnoresThreadCounts) {
     const std::vector<PlannedConfig> plan =
         make_plan(parse_timing_options({"--engines", "sequential", "--threads", "4,8"}), 2);
     ASSERT_EQ(plan.size(), 1u);
-    EXPECT_EQ(plan[0].runs, (std::vector<PlannedRun>{{Engine::sequential, 1}}));
+    EXPECT_EQ(plan[0].runs, (std::vector<PlannedRun>{{.engine = Engine::sequential, .threads = 1}}));
 }
 
 TEST(Plan, UnspecifiedThreadsUseTheCores) {
     const std::vector<PlannedConfig> plan = make_plan(parse_timing_options({"--lights", "4", "--engines", "columns"}), 3);
     ASSERT_EQ(plan.size(), 1u);
     // Without --column-chunks the columns engine runs with the library's default (blocks).
-    EXPECT_EQ(plan[0].runs, (std::vector<PlannedRun>{{Engine::columns, 3, raycaster::kDefaultColumnChunk}}));
+    EXPECT_EQ(plan[0].runs,
+              (std::vector<PlannedRun>{
+                  {.engine = Engine::columns, .threads = 3, .column_chunk = raycaster::kDefaultColumnChunk}}));
     EXPECT_EQ(raycaster::kDefaultColumnChunk, 0);
 }
 

@@ -188,9 +188,11 @@ TEST(EngineAgreement, RandomScenesAllEnginesMatchTheModel) {
         const Image expected = model::render(s.image, s.lights);
         for (const Color c : expected.pixels()) lit_pixels += c != kBlack;
 
-        ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::sequential, 1, true})))
+        ASSERT_TRUE(testing::same_image(
+            expected, render(s.image, s.lights, {.engine = Engine::sequential, .max_threads = 1, .prune = true})))
             << "sequential, prune";
-        ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::sequential, 1, false})))
+        ASSERT_TRUE(testing::same_image(
+            expected, render(s.image, s.lights, {.engine = Engine::sequential, .max_threads = 1, .prune = false})))
             << "sequential, no prune";
         // Thread counts 1, 2, 3, 7 and more than both the lights and the columns.
         // Every tenth scene runs them all; the others one each, in turn, so that
@@ -202,9 +204,13 @@ TEST(EngineAgreement, RandomScenesAllEnginesMatchTheModel) {
             if (n % 10 != 0 && c != n % 5) continue;
             const int threads = counts[c];
             for (bool prune : {true, false}) {
-                ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::lights, threads, prune})))
+                ASSERT_TRUE(testing::same_image(
+                    expected,
+                    render(s.image, s.lights, {.engine = Engine::lights, .max_threads = threads, .prune = prune})))
                     << "lights, " << threads << " threads, prune " << prune;
-                ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::columns, threads, prune})))
+                ASSERT_TRUE(testing::same_image(
+                    expected,
+                    render(s.image, s.lights, {.engine = Engine::columns, .max_threads = threads, .prune = prune})))
                     << "columns, " << threads << " threads, prune " << prune;
             }
         }
@@ -233,7 +239,8 @@ TEST(EngineAgreement, ManyLightsTakeSeveralSweepsOfTheBands) {
         const Image expected = model::render(s.image, s.lights);
         for (const Color c : expected.pixels()) lit_pixels += c != kBlack;
         for (const int threads : {1, 2, 3}) {
-            ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::lights, threads})))
+            ASSERT_TRUE(testing::same_image(
+                expected, render(s.image, s.lights, {.engine = Engine::lights, .max_threads = threads})))
                 << threads << " threads";
         }
     }
@@ -264,7 +271,8 @@ TEST(HandRender, LightOnItsOwnPixelAndNeighbours) {
     const std::vector<Light> lights{{Color{255, 0, 0}, 1.0, {0, 0}}};
     const Image expected(3, 1, std::vector<Color>{{255, 0, 0}, {93, 0, 0}, {4, 0, 0}});
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
-        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {e, 2}))) << engine_name(e);
+        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {.engine = e, .max_threads = 2})))
+            << engine_name(e);
     }
 }
 
@@ -277,7 +285,8 @@ TEST(HandRender, LightOnAnObstacleIsBlackThereButLightsTheRest) {
     const std::vector<Light> lights{{kWhite, 1.0, {0, 0}}};
     const Image expected(3, 1, std::vector<Color>{kBlack, {93, 93, 93}, {4, 4, 4}});
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
-        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {e, 3}))) << engine_name(e);
+        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {.engine = e, .max_threads = 3})))
+            << engine_name(e);
     }
 }
 
@@ -298,7 +307,8 @@ TEST(HandRender, WallTwoAwayShadowsAndSceneColourShades) {
     const Image expected(5, 1, std::vector<Color>{{255, 128, 0}, kBlack, {99, 254, 254}, kBlack, kBlack});
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
         for (bool prune : {true, false}) {
-            EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {e, 2, prune})))
+            EXPECT_TRUE(
+                testing::same_image(expected, render(scene, lights, {.engine = e, .max_threads = 2, .prune = prune})))
                 << engine_name(e) << " prune " << prune;
         }
     }
@@ -310,7 +320,8 @@ TEST(HandRender, TwoLightsSaturate) {
     const Image scene(1, 1, kWhite);
     const std::vector<Light> lights{{Color{200, 10, 0}, 1.0, {0, 0}}, {Color{100, 20, 255}, 1.0, {0, 0}}};
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
-        EXPECT_EQ(render(scene, lights, {e, 2}).at(0, 0), (Color{255, 30, 255})) << engine_name(e);
+        EXPECT_EQ(render(scene, lights, {.engine = e, .max_threads = 2}).at(0, 0), (Color{255, 30, 255}))
+            << engine_name(e);
     }
 }
 
@@ -322,7 +333,7 @@ TEST(RenderArguments, ThreadCountBelowOneThrowsNamingTheValue) {
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
         for (int bad : {0, -1, -37}) {
             try {
-                render(scene, lights, {e, bad});
+                render(scene, lights, {.engine = e, .max_threads = bad});
                 ADD_FAILURE() << engine_name(e) << " accepted max_threads " << bad;
             } catch (const std::invalid_argument& ex) {
                 EXPECT_NE(std::string(ex.what()).find(std::to_string(bad)), std::string::npos) << ex.what();
@@ -337,9 +348,11 @@ TEST(RenderArguments, ThreadCountBelowOneThrowsNamingTheValue) {
 TEST(RenderArguments, EmptyImageThrows) {
     const std::vector<Light> none;
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
-        EXPECT_THROW(render(Image(), none, {e, 2}), std::invalid_argument) << engine_name(e);
-        EXPECT_THROW(render(Image(0, 5), none, {e, 2}), std::invalid_argument) << engine_name(e);
-        EXPECT_THROW(render(Image(5, 0), none, {e, 2}), std::invalid_argument) << engine_name(e);
+        EXPECT_THROW(render(Image(), none, {.engine = e, .max_threads = 2}), std::invalid_argument) << engine_name(e);
+        EXPECT_THROW(render(Image(0, 5), none, {.engine = e, .max_threads = 2}), std::invalid_argument)
+            << engine_name(e);
+        EXPECT_THROW(render(Image(5, 0), none, {.engine = e, .max_threads = 2}), std::invalid_argument)
+            << engine_name(e);
     }
 }
 
@@ -349,7 +362,7 @@ TEST(RenderArguments, ZeroLightsGiveAllBlack) {
     const Image black(7, 3, kBlack);
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
         for (int threads : {1, 4, 20}) {
-            EXPECT_TRUE(testing::same_image(black, render(scene, {}, {e, threads})))
+            EXPECT_TRUE(testing::same_image(black, render(scene, {}, {.engine = e, .max_threads = threads})))
                 << engine_name(e) << ", " << threads << " threads";
         }
     }
@@ -361,13 +374,13 @@ TEST(RenderArguments, StatsCountThreads) {
     const Image scene(5, 2, kWhite);
     const std::vector<Light> lights{{kWhite, 10.0, {1, 1}}, {kWhite, 10.0, {3, 0}}};
     RenderStats stats;
-    render(scene, lights, {Engine::lights, 8}, &stats);
+    render(scene, lights, {.engine = Engine::lights, .max_threads = 8}, &stats);
     EXPECT_EQ(stats.threads, 2);
-    render(scene, lights, {Engine::columns, 8}, &stats);
+    render(scene, lights, {.engine = Engine::columns, .max_threads = 8}, &stats);
     EXPECT_EQ(stats.threads, 5);
-    render(scene, lights, {Engine::columns, 3}, &stats);
+    render(scene, lights, {.engine = Engine::columns, .max_threads = 3}, &stats);
     EXPECT_EQ(stats.threads, 3);
-    render(scene, lights, {Engine::sequential, 8}, &stats);
+    render(scene, lights, {.engine = Engine::sequential, .max_threads = 8}, &stats);
     EXPECT_EQ(stats.threads, 0);
 }
 

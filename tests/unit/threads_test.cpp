@@ -207,7 +207,7 @@ TEST(EngineThreadFailure, RenderThrowsSystemErrorWithEveryStartedThreadJoined) {
     for (const FailureCase& c : cases) {
         SCOPED_TRACE(std::string(engine_name(c.engine)) + ", start " + std::to_string(c.fail_on) + " fails");
         InjectedCreate inject(c.fail_on);
-        EXPECT_THROW(render(scene, lights, {c.engine, 8}), std::system_error);
+        EXPECT_THROW(render(scene, lights, {.engine = c.engine, .max_threads = 8}), std::system_error);
         EXPECT_EQ(g_calls.load(), c.fail_on);          // it stopped starting threads at the failure
         EXPECT_EQ(g_started.load(), c.fail_on - 1);
         EXPECT_EQ(g_finished.load(), c.fail_on - 1);   // every started worker had finished
@@ -223,7 +223,8 @@ TEST(EngineThreadFailure, HookThatNeverFailsGivesTheSequentialImage) {
     const Image expected = raycast_sequential(scene, lights);
     for (Engine engine : {Engine::lights, Engine::columns}) {
         InjectedCreate inject(1000);
-        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {engine, 8}))) << engine_name(engine);
+        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {.engine = engine, .max_threads = 8})))
+            << engine_name(engine);
         EXPECT_EQ(g_started.load(), engine == Engine::lights ? 6 : 8);
         EXPECT_EQ(g_finished.load(), g_started.load());
     }
@@ -232,7 +233,8 @@ TEST(EngineThreadFailure, HookThatNeverFailsGivesTheSequentialImage) {
 TEST(EngineThreadFailure, HookIsRestoredAndRenderingWorksAfterwards) {
     {
         InjectedCreate inject(1);
-        EXPECT_THROW(render(white(4, 4), some_lights(2, 4, 4), {Engine::columns, 4}), std::system_error);
+        EXPECT_THROW(render(white(4, 4), some_lights(2, 4, 4), {.engine = Engine::columns, .max_threads = 4}),
+                     std::system_error);
     }
     // After the guard, pthread_create is back: no call reaches the injected function.
     g_calls = 0;
