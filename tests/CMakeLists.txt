@@ -2,7 +2,8 @@ find_package(GTest QUIET)
 raycaster_require(GTest_FOUND libgtest-dev "GoogleTest")
 include(GoogleTest)
 
-# ../shared holds the course's ground truth; tests skip (saying so) without it.
+# ../shared holds the course's ground truth; tests skip (saying so) without it,
+# or fail when CI=true (tests/test_support.hpp, shared_subdir).
 set(RAYCASTER_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Folder with course/ and conformance/")
 
 # Test binaries stay out of the top of the build folder.

@@ -34,6 +34,46 @@ inline std::optional<std::filesystem::path> shared_dir() {
     return std::nullopt;
 }
 
+// Where shared_dir() looks first: $RAYCASTER_SHARED_DIR, else CMake's default.
+inline std::string shared_dir_sought() {
+    if (const char* env = std::getenv("RAYCASTER_SHARED_DIR"); env && *env) return env;
+#ifdef RAYCASTER_DEFAULT_SHARED_DIR
+    return RAYCASTER_DEFAULT_SHARED_DIR;
+#else
+    return "../shared";
+#endif
+}
+
+// True when the environment says this is a CI run (CI=true, as .ci/run and most
+// CI services set it): there, missing ground truth is a failure, not a skip.
+inline bool in_ci() {
+    const char* ci = std::getenv("CI");
+    return ci && std::string(ci) == "true";
+}
+
+// The folder `name` inside the shared folder, if it exists. Otherwise it reports
+// the folder it looked for, naming `what` went unchecked: a failure under CI=true,
+// a skip elsewhere. Use as
+//     const auto dir = testing::shared_subdir("course", "course references");
+//     if (!dir) return;
+inline std::optional<std::filesystem::path> shared_subdir(const std::string& name, const std::string& what) {
+    if (const auto shared = shared_dir(); shared && std::filesystem::is_directory(*shared / name)) {
+        return *shared / name;
+    }
+    const std::string folder = (std::filesystem::path(shared_dir_sought()) / name).string();
+    if (in_ci()) {
+        ADD_FAILURE() << "CI=true and the shared folder " << folder << " is missing (set RAYCASTER_SHARED_DIR): "
+                      << what << " not checked";
+    } else {
+        // GTEST_SKIP returns from the function it is in: here, the lambda.
+        [&] {
+            GTEST_SKIP() << "shared folder " << folder << " not found (set RAYCASTER_SHARED_DIR; under CI=true "
+                         << "this fails): " << what << " not checked";
+        }();
+    }
+    return std::nullopt;
+}
+
 // A fresh folder under the system's temporary directory, removed with everything
 // in it when the object goes away.
 class TempDir {

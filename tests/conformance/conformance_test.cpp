@@ -1,7 +1,8 @@
 // The ground truth: the course's five published references and the 60 cases of an
 // independent model, through every engine and several thread counts, bit for bit.
 // The files are read from ../shared (or $RAYCASTER_SHARED_DIR); without them the
-// tests skip and say so.
+// tests skip and say so, or fail under CI=true (tests/conformance/CMakeLists.txt
+// checks both).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -61,15 +62,15 @@ void check_all_engines(const std::vector<Case>& cases, std::size_t expected_coun
 }
 
 TEST(Conformance, CourseReferences) {
-    const auto shared = testing::shared_dir();
-    if (!shared) GTEST_SKIP() << "../shared not found (set RAYCASTER_SHARED_DIR): course references not checked";
-    check_all_engines(load_cases(*shared / "course", "reference"), 5);
+    const auto dir = testing::shared_subdir("course", "course references");
+    if (!dir) return;  // skipped, or failed under CI=true, naming the folder
+    check_all_engines(load_cases(*dir, "reference"), 5);
 }
 
 TEST(Conformance, IndependentModelCases) {
-    const auto shared = testing::shared_dir();
-    if (!shared) GTEST_SKIP() << "../shared not found (set RAYCASTER_SHARED_DIR): conformance cases not checked";
-    check_all_engines(load_cases(*shared / "conformance", "expected"), 60);
+    const auto dir = testing::shared_subdir("conformance", "conformance cases");
+    if (!dir) return;
+    check_all_engines(load_cases(*dir, "expected"), 60);
 }
 
 }  // namespace

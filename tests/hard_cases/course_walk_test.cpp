@@ -185,9 +185,9 @@ TEST(CoursePath, ModesKernelEqualsCourseKernelOnRandomScenes) {
 }
 
 TEST(CoursePath, ModesKernelEqualsCourseKernelOnConformanceCases) {
-    const auto shared = testing::shared_dir();
-    if (!shared) GTEST_SKIP() << "../shared not found (set RAYCASTER_SHARED_DIR): conformance cases not checked";
-    const auto dir = *shared / "conformance";
+    const auto found = testing::shared_subdir("conformance", "ModesKernel on the conformance cases");
+    if (!found) return;  // skipped, or failed under CI=true, naming the folder
+    const auto dir = *found;
     std::ifstream in(dir / "cases.json");
     const auto doc = nlohmann::json::parse(in);
     int checked = 0;
