@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstdlib>
 #include <cstdlib>
 #include <filesystem>
 #include <vector>
@@ -16,6 +18,8 @@
 #include <string>
 
 #include "raycaster/image.hpp"
+#include "raycaster/light.hpp"
+#include "raycaster/render.hpp"
 
 namespace raycaster::testing {
 
@@ -143,6 +147,41 @@ inline ::testing::AssertionResult same_image(const Image& expected, const Image&
     return ::testing::AssertionFailure() << differing << " pixel(s) differ; first at (" << fx << ", " << fy
                                          << "): expected " << describe(expected.at(fx, fy)) << ", got "
                                          << describe(actual.at(fx, fy));
+}
+
+// The unpruned reference path walks every (pixel, light) pair: every pair of the
+// image is considered, none is culled, skipped as saturated or decided by a
+// shortcut (clear box, shadow map); each open pair is either in the light's 3x3
+// block (lit as adjacent) or walked. Counted here from the scene, with rule 1
+// (r + g + b < 10) and the 3x3 rule written out.
+inline ::testing::AssertionResult walked_every_pair(const RenderStats& st, const Image& scene,
+                                             const std::vector<Light>& lights) {
+    std::uint64_t pairs = 0, solid = 0, adjacent = 0;
+    for (const Light& l : lights) {
+        for (int y = 0; y < scene.height(); ++y) {
+            for (int x = 0; x < scene.width(); ++x) {
+                ++pairs;
+                if (int{scene.at(x, y).r} + scene.at(x, y).g + scene.at(x, y).b < 10) {
+                    ++solid;
+                } else if (std::abs(l.position.x - x) <= 1 && std::abs(l.position.y - y) <= 1) {
+                    ++adjacent;
+                }
+            }
+        }
+    }
+    const std::uint64_t walks = pairs - solid - adjacent;
+    if (st.pairs_considered == pairs && st.obstacle_pixels == solid && st.adjacent == adjacent && st.walks == walks &&
+        st.culled_by_radius == 0 && st.saturated == 0 && st.clear_boxes == 0 && st.map_decided == 0 &&
+        st.map_cells == 0) {
+        return ::testing::AssertionSuccess();
+    }
+    return ::testing::AssertionFailure() << "unpruned path: expected pairs " << pairs << ", solid " << solid
+                                         << ", adjacent " << adjacent << ", walks " << walks
+                                         << " and no culled, saturated, clear-box or map-decided pairs; got pairs "
+                                         << st.pairs_considered << ", solid " << st.obstacle_pixels << ", adjacent "
+                                         << st.adjacent << ", walks " << st.walks << ", culled " << st.culled_by_radius
+                                         << ", saturated " << st.saturated << ", clear " << st.clear_boxes << ", map "
+                                         << st.map_decided << ", map cells " << st.map_cells;
 }
 
 }  // namespace raycaster::testing

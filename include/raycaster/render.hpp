@@ -92,6 +92,8 @@ struct RenderStats {
     std::uint64_t shadowed = 0;          // pairs found in shadow (by map or walk)
     std::uint64_t map_cells = 0;         // obstacle cells entered into shadow maps
     int threads = 0;                     // threads the engine started (0 for sequential)
+    int column_pieces = 0;               // columns engine: the pieces its threads lit, one block per
+                                         // thread or chunks of column_chunk columns (0 for the others)
     double prepare_seconds = 0;          // building the obstacle tables
     double light_seconds = 0;            // accumulating light (and, for the parallel engines, shading)
     double shade_seconds = 0;            // the final shading pass (0 for the parallel engines: their

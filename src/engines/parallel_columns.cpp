@@ -76,6 +76,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // columns handed out one at a time to whichever thread asks next, so that a
     // slower core or a costlier region simply takes fewer chunks.
     std::atomic<std::size_t> next_chunk{0};
+    std::vector<int> taken(threads, 0);  // pieces lit by each thread, for RenderStats::column_pieces
     run_on_threads(threads, [&](std::size_t t) {
         const std::size_t first = split(count, threads, t).begin;
         bool block_done = false;
@@ -108,9 +109,12 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                 if (--setups[i].users == 0) setups[i].setup.reset();
             }
             shade_reached(job, *buffer, boxes, columns, out);
+            ++taken[t];
         }
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);
+    stats.column_pieces = 0;
+    for (const int n : taken) stats.column_pieces += n;
     const auto t1 = clock::now();
     stats.threads = static_cast<int>(threads);
     stats.light_seconds = std::chrono::duration<double>(t1 - t0).count();  // shading is inside the threads

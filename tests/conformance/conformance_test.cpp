@@ -43,9 +43,12 @@ void check_all_engines(const std::vector<Case>& cases, std::size_t expected_coun
         const std::vector<Light> lights = load_lights_file(c.lights.string());
         const Image expected = read_png(c.expected.string());
         EXPECT_TRUE(testing::same_image(expected, raycast_sequential(scene, lights))) << "sequential";
+        RenderStats unpruned;
         EXPECT_TRUE(testing::same_image(
-            expected, render(scene, lights, {.engine = Engine::sequential, .max_threads = 1, .prune = false})))
+            expected,
+            render(scene, lights, {.engine = Engine::sequential, .max_threads = 1, .prune = false}, &unpruned)))
             << "sequential without pruning";
+        EXPECT_TRUE(testing::walked_every_pair(unpruned, scene, lights));
         const int many = static_cast<int>(std::max<std::size_t>(lights.size(), scene.width())) + 3;
         for (int threads : {1, 2, 3, 7, many}) {
             EXPECT_TRUE(testing::same_image(expected, raycast_parallel_lights(scene, lights, threads)))
@@ -54,8 +57,13 @@ void check_all_engines(const std::vector<Case>& cases, std::size_t expected_coun
                 << "columns engine, " << threads << " threads";
             for (int chunk : {1, 5}) {
                 const RenderOptions dealt{.engine = Engine::columns, .max_threads = threads, .column_chunk = chunk};
-                EXPECT_TRUE(testing::same_image(expected, render(scene, lights, dealt)))
+                RenderStats st;
+                EXPECT_TRUE(testing::same_image(expected, render(scene, lights, dealt, &st)))
                     << "columns engine, " << threads << " threads, chunks of " << chunk;
+                // Every chunk of `chunk` columns was lit once, by min(threads, chunks) threads.
+                const int chunks = (scene.width() + chunk - 1) / chunk;
+                EXPECT_EQ(st.column_pieces, chunks) << threads << " threads, chunks of " << chunk;
+                EXPECT_EQ(st.threads, std::min(threads, chunks)) << threads << " threads, chunks of " << chunk;
             }
         }
     }

@@ -225,16 +225,15 @@ Case load_case(const std::string& name) {
 // Checks every engine and thread count (and the unpruned reference path) against
 // `expected`.
 void expect_every_engine_gives(const Image& expected, const Case& c) {
-    RenderOptions unpruned;
-    unpruned.prune = false;
-    EXPECT_TRUE(testing::same_image(expected, render(c.scene, c.lights, unpruned))) << "sequential, unpruned";
+    RenderStats unpruned;
+    EXPECT_TRUE(testing::same_image(expected, render(c.scene, c.lights, {.prune = false}, &unpruned)))
+        << "sequential, unpruned";
+    EXPECT_TRUE(testing::walked_every_pair(unpruned, c.scene, c.lights));
     EXPECT_TRUE(testing::same_image(expected, raycast_sequential(c.scene, c.lights))) << "sequential";
     const int many = static_cast<int>(std::max<std::size_t>(c.lights.size(), c.scene.width())) + 3;
     for (const int threads : {1, 2, 3, 7, many}) {
         for (const Engine engine : {Engine::sequential, Engine::lights, Engine::columns}) {
-            RenderOptions options;
-            options.engine = engine;
-            options.max_threads = threads;
+            const RenderOptions options{.engine = engine, .max_threads = threads};
             EXPECT_TRUE(testing::same_image(expected, render(c.scene, c.lights, options)))
                 << engine_name(engine) << " engine, " << threads << " threads";
         }

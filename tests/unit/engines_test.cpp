@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -178,44 +179,104 @@ Scene random_scene(std::mt19937& rng, int index) {
     return {std::move(image), std::move(lights), std::move(name)};
 }
 
+// ---- What each path must have done, from RenderStats ------------------------------
+
+// The pruned path accounts for every pair it considers (skipped as solid, culled
+// or saturated, or decided as adjacent, by a clear box, by the map or by a walk),
+// and considers no more pairs than the image holds.
+::testing::AssertionResult pruned_accounts(const RenderStats& st, const Image& scene, std::size_t lights) {
+    const std::uint64_t all = static_cast<std::uint64_t>(scene.width()) * scene.height() * lights;
+    const std::uint64_t decided = st.obstacle_pixels + st.culled_by_radius + st.saturated + st.adjacent +
+                                  st.clear_boxes + st.map_decided + st.walks;
+    if (st.pairs_considered == decided && st.pairs_considered <= all && st.shadowed <= st.map_decided + st.walks) {
+        return ::testing::AssertionSuccess();
+    }
+    return ::testing::AssertionFailure() << "pruned path: pairs " << st.pairs_considered << " (image: " << all
+                                         << "), accounted " << decided << ", shadowed " << st.shadowed;
+}
+
+// The columns engine's pieces: one block per thread started, or every chunk of
+// `chunk` columns once (ceil(width / chunk)), with min(max_threads, pieces) threads.
+::testing::AssertionResult ran_pieces(const RenderStats& st, int width, int max_threads, int chunk) {
+    const int pieces = chunk == 0 ? std::min(max_threads, width) : (width + chunk - 1) / chunk;
+    const int threads = std::min(max_threads, pieces);
+    if (st.column_pieces == pieces && st.threads == threads) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "columns engine, chunk " << chunk << ": expected " << pieces
+                                         << " pieces on " << threads << " threads, got " << st.column_pieces << " on "
+                                         << st.threads;
+}
+
+// Adds b's pair counters to a.
+void add_pairs(RenderStats& a, const RenderStats& b) {
+    a.culled_by_radius += b.culled_by_radius;
+    a.saturated += b.saturated;
+    a.clear_boxes += b.clear_boxes;
+    a.map_decided += b.map_decided;
+    a.walks += b.walks;
+    a.adjacent += b.adjacent;
+}
+
 TEST(EngineAgreement, RandomScenesAllEnginesMatchTheModel) {
     std::mt19937 rng(20261212);
     constexpr int kScenes = 2500;
     int lit_pixels = 0;  // so that the test cannot pass on all-black images alone
+    RenderStats pruned_total;  // so that the pruned runs are shown to take every shortcut somewhere
     for (int n = 0; n < kScenes; ++n) {
         const Scene s = random_scene(rng, n);
         SCOPED_TRACE(s.name);
         const Image expected = model::render(s.image, s.lights);
         for (const Color c : expected.pixels()) lit_pixels += c != kBlack;
+        const int width = s.image.width();
+        const auto check = [&](const RenderOptions& o, const std::string& what) {
+            RenderStats st;
+            const Image got = render(s.image, s.lights, o, &st);
+            if (!testing::same_image(expected, got))
+                return ::testing::AssertionFailure() << what << ": " << testing::same_image(expected, got).message();
+            const auto path =
+                o.prune ? pruned_accounts(st, s.image, s.lights.size()) : testing::walked_every_pair(st, s.image, s.lights);
+            if (!path) return ::testing::AssertionFailure() << what << ": " << path.message();
+            if (o.engine == Engine::columns) {
+                const auto pieces = ran_pieces(st, width, o.max_threads, o.column_chunk);
+                if (!pieces) return ::testing::AssertionFailure() << what << ": " << pieces.message();
+            }
+            if (o.prune) add_pairs(pruned_total, st);
+            return ::testing::AssertionSuccess();
+        };
 
-        ASSERT_TRUE(testing::same_image(
-            expected, render(s.image, s.lights, {.engine = Engine::sequential, .max_threads = 1, .prune = true})))
-            << "sequential, prune";
-        ASSERT_TRUE(testing::same_image(
-            expected, render(s.image, s.lights, {.engine = Engine::sequential, .max_threads = 1, .prune = false})))
-            << "sequential, no prune";
+        ASSERT_TRUE(check({.engine = Engine::sequential, .max_threads = 1, .prune = true}, "sequential, prune"));
+        ASSERT_TRUE(check({.engine = Engine::sequential, .max_threads = 1, .prune = false}, "sequential, no prune"));
         // Thread counts 1, 2, 3, 7 and more than both the lights and the columns.
         // Every tenth scene runs them all; the others one each, in turn, so that
         // every count meets hundreds of scenes and the sweep stays quick (starting
-        // threads, not rendering, is what costs time here).
-        const int many = std::max(static_cast<int>(s.lights.size()), s.image.width()) + 3;
+        // threads, not rendering, is what costs time here). The columns engine
+        // runs in blocks and, in turn, in chunks of 1, 2 and 5 columns.
+        const int many = std::max(static_cast<int>(s.lights.size()), width) + 3;
         const int counts[] = {1, 2, 3, 7, many};
+        const int chunk = std::array<int, 3>{1, 2, 5}[static_cast<std::size_t>(n % 3)];
         for (int c = 0; c < 5; ++c) {
             if (n % 10 != 0 && c != n % 5) continue;
             const int threads = counts[c];
             for (bool prune : {true, false}) {
-                ASSERT_TRUE(testing::same_image(
-                    expected,
-                    render(s.image, s.lights, {.engine = Engine::lights, .max_threads = threads, .prune = prune})))
-                    << "lights, " << threads << " threads, prune " << prune;
-                ASSERT_TRUE(testing::same_image(
-                    expected,
-                    render(s.image, s.lights, {.engine = Engine::columns, .max_threads = threads, .prune = prune})))
-                    << "columns, " << threads << " threads, prune " << prune;
+                const std::string tail = std::to_string(threads) + " threads, prune " + std::to_string(prune);
+                ASSERT_TRUE(
+                    check({.engine = Engine::lights, .max_threads = threads, .prune = prune}, "lights, " + tail));
+                ASSERT_TRUE(
+                    check({.engine = Engine::columns, .max_threads = threads, .column_chunk = 0, .prune = prune},
+                          "columns in blocks, " + tail));
+                ASSERT_TRUE(
+                    check({.engine = Engine::columns, .max_threads = threads, .column_chunk = chunk, .prune = prune},
+                          "columns in chunks of " + std::to_string(chunk) + ", " + tail));
             }
         }
     }
     EXPECT_GT(lit_pixels, 10000);
+    // Every shortcut of the pruned path was taken, and walks remained.
+    EXPECT_GT(pruned_total.culled_by_radius, 0u);
+    EXPECT_GT(pruned_total.saturated, 0u);
+    EXPECT_GT(pruned_total.clear_boxes, 0u);
+    EXPECT_GT(pruned_total.map_decided, 0u);
+    EXPECT_GT(pruned_total.walks, 0u);
+    EXPECT_GT(pruned_total.adjacent, 0u);
 }
 
 TEST(EngineAgreement, ManyLightsTakeSeveralSweepsOfTheBands) {
@@ -307,9 +368,11 @@ TEST(HandRender, WallTwoAwayShadowsAndSceneColourShades) {
     const Image expected(5, 1, std::vector<Color>{{255, 128, 0}, kBlack, {99, 254, 254}, kBlack, kBlack});
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
         for (bool prune : {true, false}) {
-            EXPECT_TRUE(
-                testing::same_image(expected, render(scene, lights, {.engine = e, .max_threads = 2, .prune = prune})))
+            RenderStats st;
+            EXPECT_TRUE(testing::same_image(
+                expected, render(scene, lights, {.engine = e, .max_threads = 2, .prune = prune}, &st)))
                 << engine_name(e) << " prune " << prune;
+            if (!prune) EXPECT_TRUE(testing::walked_every_pair(st, scene, lights)) << engine_name(e);
         }
     }
 }
