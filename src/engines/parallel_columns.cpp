@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <string>
 
 #include "engines/engines.hpp"
 #include "engines/split.hpp"
@@ -77,6 +78,13 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // slower core or a costlier region simply takes fewer chunks.
     std::atomic<std::size_t> next_chunk{0};
     std::vector<int> taken(threads, 0);  // pieces lit by each thread, for RenderStats::column_pieces
+    // What an exception from thread t says it was doing: the piece it was on.
+    std::vector<Range> lighting(threads);
+    const auto share = [&](std::size_t t) {
+        return "columns engine, thread " + std::to_string(t) + " of " + std::to_string(threads) + " (" +
+               (chunk > 0 ? "chunk of " : "") + index_range("column", "columns", lighting[t].begin, lighting[t].end) +
+               ")";
+    };
     run_on_threads(threads, [&](std::size_t t) {
         const std::size_t first = split(count, threads, t).begin;
         bool block_done = false;
@@ -90,6 +98,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             return std::min(piece_count, next_chunk.fetch_add(1));
         };
         for (std::size_t p = take(); p < piece_count; p = take()) {
+            lighting[t] = piece(p);
             const Box columns = piece_box(p);
             const auto buffer = std::move(buffers[p]);  // freed once its columns are shaded
             for (std::size_t k = 0; k < count; ++k) {
@@ -111,7 +120,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             shade_reached(job, *buffer, boxes, columns, out);
             ++taken[t];
         }
-    });
+    }, share);
     for (const RenderStats& s : per_thread) add_counts(stats, s);
     stats.column_pieces = 0;
     for (const int n : taken) stats.column_pieces += n;

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <string>
 
 #include "engines/engines.hpp"
 #include "engines/split.hpp"
@@ -71,6 +72,12 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     std::vector<RenderStats> per_thread(threads);
     std::size_t all_sweeps = 0;  // a band is complete once every sweep has been through it
     for (std::size_t t = 0; t < threads; ++t) all_sweeps += sweeps(count, threads, t);
+    // What an exception from thread t says it was doing.
+    const auto share = [&](std::size_t t) {
+        const Range mine = split(count, threads, t);
+        return "light engine, thread " + std::to_string(t) + " of " + std::to_string(threads) + " (" +
+               index_range("light", "lights", mine.begin, mine.end) + ")";
+    };
     run_on_threads(threads, [&](std::size_t t) {
         const Range mine = split(count, threads, t);
         for (std::size_t first = mine.begin; first < mine.end; first += kLightsPerSweep) {
@@ -112,7 +119,7 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
                 left = std::move(held);
             }
         }
-    });
+    }, share);
     for (const RenderStats& s : per_thread) add_counts(stats, s);
     const auto t1 = clock::now();
     stats.threads = static_cast<int>(threads);

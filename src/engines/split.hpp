@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <stdexcept>
+#include <string>
 
 namespace raycaster::detail {
 
@@ -29,6 +30,14 @@ constexpr Range split(std::size_t count, std::size_t parts, std::size_t index) {
     const std::size_t begin = index * base + (index < extra ? index : extra);
     const std::size_t size = base + (index < extra ? 1 : 0);
     return {begin, begin + size};
+}
+
+// Items [begin, end) for a message, inclusive and 0-based: "lights 4-7", "light 4"
+// for one, "no lights" for none.
+inline std::string index_range(const char* one, const char* many, std::size_t begin, std::size_t end) {
+    if (begin >= end) return std::string("no ") + many;
+    if (end - begin == 1) return std::string(one) + " " + std::to_string(begin);
+    return std::string(many) + " " + std::to_string(begin) + "-" + std::to_string(end - 1);
 }
 
 }  // namespace raycaster::detail

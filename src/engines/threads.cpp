@@ -2,6 +2,8 @@
 
 #include <cerrno>
 #include <exception>
+#include <new>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -31,7 +33,54 @@ void* trampoline(void* arg) {
 
 void set_thread_create_for_testing(ThreadCreateFn create) { g_create = create; }
 
-void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& work) {
+namespace {
+
+// A bad_alloc that says where it happened.
+class NamedBadAlloc final : public std::bad_alloc {
+public:
+    explicit NamedBadAlloc(std::string what) : what_(std::move(what)) {}
+    const char* what() const noexcept override { return what_.c_str(); }
+
+private:
+    std::string what_;
+};
+
+}  // namespace
+
+void rethrow_naming(const std::exception_ptr& error, const std::string& prefix) {
+    try {
+        std::rethrow_exception(error);
+    } catch (const std::bad_alloc& e) {
+        throw NamedBadAlloc(prefix + ": " + e.what());
+    } catch (const std::system_error& e) {
+        // what() already holds the code's message; keep the code, not a second copy.
+        throw std::system_error(e.code(), prefix + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(prefix + ": " + e.what());
+    } catch (const std::out_of_range& e) {
+        throw std::out_of_range(prefix + ": " + e.what());
+    } catch (const std::length_error& e) {
+        throw std::length_error(prefix + ": " + e.what());
+    } catch (const std::domain_error& e) {
+        throw std::domain_error(prefix + ": " + e.what());
+    } catch (const std::logic_error& e) {
+        throw std::logic_error(prefix + ": " + e.what());
+    } catch (const std::range_error& e) {
+        throw std::range_error(prefix + ": " + e.what());
+    } catch (const std::overflow_error& e) {
+        throw std::overflow_error(prefix + ": " + e.what());
+    } catch (const std::underflow_error& e) {
+        throw std::underflow_error(prefix + ": " + e.what());
+    } catch (const std::exception& e) {
+        throw std::runtime_error(prefix + ": " + e.what());
+    }
+    // Not reached: anything that is not a std::exception (no message to extend)
+    // left the try block unchanged. Said again for [[noreturn]].
+    std::rethrow_exception(error);
+}
+
+void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& work,
+                    const std::function<std::string(std::size_t)>& share) {
     const ThreadCreateFn create = g_create ? g_create : &pthread_create;
     std::vector<Task> tasks(count);
     std::vector<pthread_t> threads;
@@ -55,7 +104,9 @@ void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& w
                                     " started were joined)");
     }
     for (const Task& task : tasks) {
-        if (task.error) std::rethrow_exception(task.error);
+        if (!task.error) continue;
+        if (share) rethrow_naming(task.error, share(task.index));
+        std::rethrow_exception(task.error);
     }
 }
 

@@ -4,8 +4,10 @@
 #include <pthread.h>
 
 #include <cstddef>
+#include <exception>
 #include <functional>
 #include <mutex>  // std::try_to_lock_t
+#include <string>
 
 namespace raycaster::detail {
 
@@ -17,9 +19,18 @@ void set_thread_create_for_testing(ThreadCreateFn create);
 
 // Runs work(i) for every i in [0, count), each on its own pthread, and joins
 // them all before returning. If a worker throws, the first exception (in order
-// of i) is rethrown after every thread has been joined. If starting thread k
-// fails, threads 0..k-1 are joined and std::system_error is thrown, naming k.
-void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& work);
+// of i) is rethrown after every thread has been joined; with `share`, its message
+// is prefixed with share(i) and ": " (say "light engine, thread 1 of 2 (lights
+// 4-7)"; share is called after the joins), see rethrow_naming. If starting thread
+// k fails, threads 0..k-1 are joined and std::system_error is thrown, naming k.
+void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& work,
+                    const std::function<std::string(std::size_t)>& share = {});
+
+// Rethrows `error` with its message prefixed by `prefix` and ": ", keeping its
+// kind: std::bad_alloc stays a bad_alloc, std::system_error keeps its code, the
+// standard logic and runtime errors keep their type; any other std::exception
+// becomes a std::runtime_error, and anything else is rethrown unchanged.
+[[noreturn]] void rethrow_naming(const std::exception_ptr& error, const std::string& prefix);
 
 // A pthread mutex held for the lifetime of the guard.
 class PthreadMutex {
