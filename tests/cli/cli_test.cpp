@@ -159,8 +159,17 @@ TEST(Cli, RendersAndWritesOnlyTheOutput) {
     const Image img = read_png(f.out);
     EXPECT_EQ(img.width(), 12);
     EXPECT_EQ(img.height(), 8);
+    // The light (255, 200, 100), strength 40, at (2, 3); the scene is white, so
+    // shading keeps the light (rule 4 is floor(i * 255 / 255) = i).
     EXPECT_EQ(img.at(6, 3), (Color{0, 0, 0}));  // the wall is solid: black
-    EXPECT_NE(img.at(2, 3), (Color{0, 0, 0}));  // the light's own pixel is lit
+    // Its own pixel: d^2 = 0, k = 1: (255, 200, 100).
+    EXPECT_EQ(img.at(2, 3), (Color{255, 200, 100}));
+    // (3, 3): d^2 = 1, k = float(exp(-1/40)) = 0.97530991; 255 k = 248.70, 200 k =
+    // 195.06, 100 k = 97.53, truncated: (248, 195, 97).
+    EXPECT_EQ(img.at(3, 3), (Color{248, 195, 97}));
+    // (8, 3): the walk along row 3 tests cells x = 3..6 (up to P's 3x3 block) and
+    // meets the wall at (6, 3): shadow, black.
+    EXPECT_EQ(img.at(8, 3), (Color{0, 0, 0}));
 }
 
 TEST(Cli, HelpExitsZero) {
@@ -329,8 +338,9 @@ TEST(CliInput, CorruptAndTruncatedScenes) {
                         testing::png_chunk("IDAT", "not zlib data") + testing::png_chunk("IEND", ""));
     r = run_cli({bad, "--lights", f.lights, "-o", f.out}, f.dir);
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_TRUE(contains(r.err, "raycaster: error: " + bad + ": cannot decode PNG: ")) << r.err;
-    EXPECT_GT(r.err.size(), ("raycaster: error: " + bad + ": cannot decode PNG: \n").size()) << r.err;
+    // stb_image reads the zlib header from the first two bytes, 'n' 'o': CMF * 256 +
+    // FLG = 110 * 256 + 111 = 28271, and 28271 % 31 = 30, not 0: "bad zlib header".
+    EXPECT_EQ(r.err, "raycaster: error: " + bad + ": cannot decode PNG: bad zlib header\n");
     fs::remove(bad);
     f.expect_nothing_written();
 }

@@ -283,17 +283,27 @@ TEST(Thin, OneByNAndNByOne) {
         const Image row = render(hard::transposed(column), hard::transposed(light), mode.options);
         EXPECT_TRUE(testing::same_image(hard::transposed(out), row)) << "N x 1 is the transpose of 1 x N";
     }
-    for (const NamedMode& mode : all_modes()) {  // 1 x 1: the light's own pixel
+    // 1 x 1: the light's own pixel. With one sample, d^2 = 0, k = 1: a white light
+    // on white is exactly white. With 3 x 3 samples at (i + 0.5) / 3 of the pixel
+    // and the light at its centre (moved 1/384 px, kernel_modes.cpp), the offsets
+    // are 0 (once), 1/3 on one axis (4 times) and on both (4 times): the mean of
+    // exp(-d^2) is (1 + 4 exp(-1/9) + 4 exp(-2/9)) / 9 = 0.864701, 255 times that
+    // is 220.497 (220.4987 less 0.0015 for the 1/384 px): 220, truncated or rounded.
+    for (const NamedMode& mode : all_modes()) {
         const Image out = render(Image(1, 1, kWhite), {hard::light_at(0, 0, kWhite, 1)}, mode.options);
-        EXPECT_NE(out.at(0, 0), kBlack) << mode.name;
+        EXPECT_EQ(out.at(0, 0), mode.options.samples == 1 ? kWhite : (Color{220, 220, 220})) << mode.name;
+        EXPECT_TRUE(mode.options.samples == 1 || mode.options.samples == 3) << "derived for 1 and 3 samples only";
     }
 }
 
 // 50,001 x 1: from the light at x = 0 to x = 50,000, d^2 = 2.5e9 > 2^31. With strength
 // 1e12 the falloff is exp(-2.5e-3) = 0.997503, so precise shading gives
 // round(255 * 0.997503) = round(254.36) = 254; course shading applies rules 2 and 4
-// to the same (64-bit) d^2. An obstacle at x = 40,000 shadows everything beyond it
-// in exact mode.
+// to the same (64-bit) d^2: k = float(0.997503) = 0.9975031, 255 k = 254.363 in
+// float, truncated to 254, shaded by white: 254 (a d^2 wrapped to 32 bits would
+// give another value). An obstacle at x = 40,000 shadows everything beyond it in
+// exact mode; x = 39,999 before it gets round(255 exp(-39999^2 / 1e12)) =
+// round(254.592) = 255.
 TEST(Distance, SquaresBeyondTwoToThe31) {
     const int w = 50001;
     Image scene(w, 1, kWhite);
@@ -305,15 +315,15 @@ TEST(Distance, SquaresBeyondTwoToThe31) {
     o.shading = Shading::precise;
     EXPECT_EQ(render(scene, light, o).at(w - 1, 0), (Color{254, 254, 254}));
     o.shading = Shading::course;
-    EXPECT_EQ(render(scene, light, o).at(w - 1, 0), shade(contribution(kWhite, falloff(d2, 1e12)), kWhite));
-    EXPECT_EQ(render(scene, light).at(w - 1, 0), shade(contribution(kWhite, falloff(d2, 1e12)), kWhite)) << "course";
+    EXPECT_EQ(render(scene, light, o).at(w - 1, 0), (Color{254, 254, 254})) << "exact, course shading";
+    EXPECT_EQ(render(scene, light).at(w - 1, 0), (Color{254, 254, 254})) << "course";
     o.samples = 2;
     o.shading = Shading::precise;
     EXPECT_EQ(render(scene, light, o).at(w - 1, 0), (Color{254, 254, 254})) << "samples 2";
     scene.at(40000, 0) = kBlack;
     o.samples = 1;
     const Image shadowed = render(scene, light, o);
-    EXPECT_NE(shadowed.at(39999, 0), kBlack);
+    EXPECT_EQ(shadowed.at(39999, 0), kWhite);
     EXPECT_EQ(shadowed.at(40001, 0), kBlack);
     EXPECT_EQ(shadowed.at(w - 1, 0), kBlack);
 }
