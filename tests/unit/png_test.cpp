@@ -290,45 +290,51 @@ TEST(DecodePngCorrupt, DamagedBytesFailTheCrc) {
               "test.png: corrupt PNG file (bad chunk type at byte 33)");
 }
 
-// A decoder failure names the file and gives the decoder's reason after
-// "cannot decode PNG: " or "not a readable PNG: ".
-void expect_decoder_reason(const std::string& msg) {
-    const bool decode_step = starts_with(msg, "test.png: cannot decode PNG: ");
-    const bool info_step = starts_with(msg, "test.png: not a readable PNG: ");
-    EXPECT_TRUE(decode_step || info_step) << msg;
-    const std::string reason = msg.substr(msg.find(": ", 10) + 2);
-    EXPECT_FALSE(reason.empty()) << msg;
-    EXPECT_NE(reason, "unknown decoder error") << msg;
+// A decoder failure names the file and gives stb_image's reason after "not a
+// readable PNG: " (its header scan, stbi_info) or "cannot decode PNG: " (the
+// decode). The reasons below are read from stb_image's checks, case by case. A
+// header-scan failure always reads "unknown image type": stbi_info tries every
+// format it knows after PNG refuses, and that is the reason it sets last.
+std::string decoder_message(const std::string& step, const std::string& reason) {
+    return "test.png: " + step + ": " + reason;
 }
 
 TEST(DecodePngCorrupt, BadZlibDataAndBadHeaderFields) {
     const std::string ihdr = testing::png_chunk("IHDR", testing::ihdr_data(2, 2, 8, PngColor::rgb));
-    // Not a zlib stream at all.
-    expect_decoder_reason(invalid_argument_message([&] {
+    // Not a zlib stream at all: the header bytes 'g' 'a' give 103 * 256 + 97 = 26465,
+    // and 26465 % 31 = 22, not 0.
+    EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature + ihdr + testing::png_chunk("IDAT", "garbage, not zlib") +
                testing::png_chunk("IEND", ""));
-    }));
-    // A zlib stream holding too few bytes for 2 rows of 2 RGB pixels.
-    expect_decoder_reason(invalid_argument_message([&] {
+    }),
+              decoder_message("cannot decode PNG", "bad zlib header"));
+    // A zlib stream holding 4 bytes, where 2 rows of 2 RGB pixels need 2 * (1 + 6) = 14.
+    EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature + ihdr + testing::png_chunk("IDAT", testing::zlib_stored("\0abc")) +
                testing::png_chunk("IEND", ""));
-    }));
-    // Bit depth 7 does not exist; nor does colour type 5.
-    expect_decoder_reason(invalid_argument_message([&] {
+    }),
+              decoder_message("cannot decode PNG", "not enough pixels"));
+    // Bit depth 7 does not exist; nor does colour type 5 (odd, and not 3): both
+    // refused by the header scan.
+    EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature + testing::png_chunk("IHDR", testing::ihdr_data(2, 2, 7, PngColor::grey)) +
                testing::png_chunk("IEND", ""));
-    }));
-    expect_decoder_reason(invalid_argument_message([&] {
+    }),
+              decoder_message("not a readable PNG", "unknown image type"));
+    EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature +
                testing::png_chunk("IHDR", testing::ihdr_data(2, 2, 8, static_cast<PngColor>(5))) +
                testing::png_chunk("IEND", ""));
-    }));
-    // A palette image without its palette.
-    expect_decoder_reason(invalid_argument_message([&] {
+    }),
+              decoder_message("not a readable PNG", "unknown image type"));
+    // A palette image without its palette: refused at the first IDAT, which the
+    // header scan reaches.
+    EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature + testing::png_chunk("IHDR", testing::ihdr_data(1, 1, 8, PngColor::palette)) +
                testing::png_chunk("IDAT", testing::zlib_stored(std::string("\0\0", 2))) +
                testing::png_chunk("IEND", ""));
-    }));
+    }),
+              decoder_message("not a readable PNG", "unknown image type"));
 }
 
 // Regression (found by fuzz_png, tests/fuzz/corpus_png/crash_empty_idat_null_memcpy.png):
@@ -349,7 +355,10 @@ TEST(DecodePngCorrupt, EmptyIdatChunksAreHarmless) {
         EXPECT_EQ(img.at(1, 0), (Color{4, 5, 6}));
     }
     // Only empty IDAT chunks: no image data at all, refused with the decoder's reason.
-    expect_decoder_reason(invalid_argument_message([&] { decode(testing::kPngSignature + ihdr + empty + iend); }));
+    // The empty chunks are dropped, so the header scan passes (it stops at IEND) and
+    // the decode finds no IDAT.
+    EXPECT_EQ(invalid_argument_message([&] { decode(testing::kPngSignature + ihdr + empty + iend); }),
+              decoder_message("cannot decode PNG", "no IDAT"));
 }
 
 // Every file of the fuzzers' seed corpus either decodes or is refused with
