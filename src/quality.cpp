@@ -32,13 +32,13 @@ void apply_quality(Quality q, RenderOptions& options) {
         Shading shading;
         int samples;
     };
-    Preset p{Visibility::course, Shading::course, 1};
+    Preset p = {.visibility = Visibility::course, .shading = Shading::course, .samples = 1};
     switch (q) {
-        case Quality::draft: p = {Visibility::fast, Shading::course, 1}; break;
-        case Quality::course: p = {Visibility::course, Shading::course, 1}; break;
-        case Quality::exact: p = {Visibility::exact, Shading::precise, 1}; break;
-        case Quality::fine: p = {Visibility::exact, Shading::precise, 4}; break;
-        case Quality::ultra: p = {Visibility::exact, Shading::precise, 16}; break;
+        case Quality::draft: p = {.visibility = Visibility::fast, .shading = Shading::course, .samples = 1}; break;
+        case Quality::course: p = {.visibility = Visibility::course, .shading = Shading::course, .samples = 1}; break;
+        case Quality::exact: p = {.visibility = Visibility::exact, .shading = Shading::precise, .samples = 1}; break;
+        case Quality::fine: p = {.visibility = Visibility::exact, .shading = Shading::precise, .samples = 4}; break;
+        case Quality::ultra: p = {.visibility = Visibility::exact, .shading = Shading::precise, .samples = 16}; break;
     }
     options.visibility = p.visibility;
     options.shading = p.shading;

@@ -328,6 +328,38 @@ TEST(Distance, SquaresBeyondTwoToThe31) {
     EXPECT_EQ(shadowed.at(w - 1, 0), kBlack);
 }
 
+// Each mode runs its own path, seen in RenderStats: a 21 x 21 white scene with a
+// wall at x = 14 (rows 5-15) and a light at (4, 10), which the wall shadows. The
+// course model goes through CourseKernel: it builds the light's shadow map (the
+// wall's boundary cells enter it) and the map decides most pixels. Every accuracy
+// mode goes through ModesKernel, which builds no shadow map and decides nothing by
+// one. Unpruned, the course model walks every open pair outside the light's 3x3
+// block (testing::walked_every_pair). Every mode finds the shadow.
+TEST(ModePaths, EachModeRunsItsKernel) {
+    Image scene(21, 21, kWhite);
+    for (int y = 5; y <= 15; ++y) scene.at(14, y) = kBlack;
+    const std::vector<Light> lights = {hard::light_at(4, 10, kWhite, 1e4)};
+    for (const NamedMode& mode : all_modes()) {
+        SCOPED_TRACE(mode.name);
+        RenderStats st;
+        const Image out = render(scene, lights, mode.options, &st);
+        EXPECT_EQ(out.at(18, 10), kBlack) << "behind the wall";
+        EXPECT_GT(st.shadowed, 0u);
+        if (mode.options.course_model()) {
+            EXPECT_GT(st.map_cells, 0u) << "the course model builds a shadow map";
+            EXPECT_GT(st.map_decided, 0u) << "and the map decides pixels";
+            RenderOptions unpruned = mode.options;
+            unpruned.prune = false;
+            RenderStats all;
+            EXPECT_TRUE(testing::same_image(out, render(scene, lights, unpruned, &all)));
+            EXPECT_TRUE(testing::walked_every_pair(all, scene, lights));
+        } else {
+            EXPECT_EQ(st.map_cells, 0u) << "accuracy modes build no course shadow map";
+            EXPECT_EQ(st.map_decided, 0u);
+        }
+    }
+}
+
 // The presets, as documented in quality.hpp.
 TEST(Quality, PresetsMatchTheTable) {
     struct Row {
