@@ -110,7 +110,10 @@ struct RenderStats {
 // samples is out of range (or > 1 without exact visibility), when the scene is
 // empty, or when a light lies outside the scene, has a strength that is not finite
 // and positive, or a radius outside [0, kMaxLightRadius]; std::system_error when a
-// thread cannot be started (the threads already started are joined first).
+// thread cannot be started (the threads already started are joined first). An
+// exception inside a worker thread is rethrown after the joins, of the same kind,
+// its message prefixed with the thread's share ("light engine, thread 1 of 2
+// (lights 4-7): ", "columns engine, thread 0 of 3 (columns 0-7): ").
 Image render(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options = {},
              RenderStats* stats = nullptr);
 
