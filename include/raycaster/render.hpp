@@ -46,7 +46,19 @@ std::string_view shading_name(Shading s);
 // fast or faster everywhere (chunks of 64: 0-3% slower; of 16: about 10%).
 inline constexpr int kDefaultColumnChunk = 0;
 
+// The type of RenderOptions' first member, which makes positional braces such as
+// RenderOptions{Engine::lights, 3} fail to compile: the first value would have to
+// become a NamedFieldsOnly, which nothing converts to (its constructor is explicit,
+// so not even {} does). Name the fields instead:
+// RenderOptions{.engine = Engine::lights, .max_threads = 3}. Positional fields
+// shift silently when one is added in the middle (issue 11: a `false` meant for
+// prune landed in column_chunk).
+struct NamedFieldsOnly {
+    explicit NamedFieldsOnly() = default;
+};
+
 struct RenderOptions {
+    [[no_unique_address]] NamedFieldsOnly named_fields_only{};  // the guard above; never set it
     Engine engine = Engine::sequential;  // which scheduler runs the kernel
     int max_threads = 1;                 // upper bound on threads for the parallel engines; >= 1
     int column_chunk = kDefaultColumnChunk;  // columns engine: 0 gives each thread one
@@ -85,6 +97,8 @@ struct RenderStats {
     std::uint64_t sweep_runs = 0;        // lit runs emitted
     std::uint64_t sweep_cells = 0;       // solid cells that cut a window
     int threads = 0;                     // threads the engine started (0 for sequential)
+    int column_pieces = 0;               // columns engine: the pieces its threads lit, one block per
+                                         // thread or chunks of column_chunk columns (0 for the others)
     double prepare_seconds = 0;          // building the obstacle tables
     double light_seconds = 0;            // visibility and accumulating light (and, for the parallel
                                          // engines, shading)
@@ -108,7 +122,10 @@ void validate(const Image& scene, const std::vector<Light>& lights, const Render
 // shading and samples options select the accuracy modes (README, quality.hpp).
 // Zero lights give a black image.
 // Throws std::invalid_argument when validate() does; std::system_error when a
-// thread cannot be started (the threads already started are joined first).
+// thread cannot be started (the threads already started are joined first). An
+// exception inside a worker thread is rethrown after the joins, of the same kind,
+// its message prefixed with the thread's share ("light engine, thread 1 of 2
+// (lights 4-7): ", "columns engine, thread 0 of 3 (columns 0-7): ").
 Image render(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options = {},
              RenderStats* stats = nullptr);
 

@@ -1,7 +1,8 @@
 // The ground truth: the course's five published references and the 60 cases of an
 // independent model, through every engine and several thread counts, bit for bit.
 // The files are read from ../shared (or $RAYCASTER_SHARED_DIR); without them the
-// tests skip and say so.
+// tests skip and say so, or fail under CI=true (tests/conformance/CMakeLists.txt
+// checks both).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -42,8 +43,12 @@ void check_all_engines(const std::vector<Case>& cases, std::size_t expected_coun
         const std::vector<Light> lights = load_lights_file(c.lights.string());
         const Image expected = read_png(c.expected.string());
         EXPECT_TRUE(testing::same_image(expected, raycast_sequential(scene, lights))) << "sequential";
-        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {Engine::sequential, 1, false})))
+        RenderStats unpruned;
+        EXPECT_TRUE(testing::same_image(
+            expected,
+            render(scene, lights, {.engine = Engine::sequential, .max_threads = 1, .prune = false}, &unpruned)))
             << "sequential without pruning";
+        EXPECT_TRUE(testing::walked_every_pair(unpruned, scene, lights));
         const int many = static_cast<int>(std::max<std::size_t>(lights.size(), scene.width())) + 3;
         for (int threads : {1, 2, 3, 7, many}) {
             EXPECT_TRUE(testing::same_image(expected, raycast_parallel_lights(scene, lights, threads)))
@@ -51,25 +56,29 @@ void check_all_engines(const std::vector<Case>& cases, std::size_t expected_coun
             EXPECT_TRUE(testing::same_image(expected, raycast_parallel_columns(scene, lights, threads)))
                 << "columns engine, " << threads << " threads";
             for (int chunk : {1, 5}) {
-                RenderOptions dealt{Engine::columns, threads};
-                dealt.column_chunk = chunk;
-                EXPECT_TRUE(testing::same_image(expected, render(scene, lights, dealt)))
+                const RenderOptions dealt{.engine = Engine::columns, .max_threads = threads, .column_chunk = chunk};
+                RenderStats st;
+                EXPECT_TRUE(testing::same_image(expected, render(scene, lights, dealt, &st)))
                     << "columns engine, " << threads << " threads, chunks of " << chunk;
+                // Every chunk of `chunk` columns was lit once, by min(threads, chunks) threads.
+                const int chunks = (scene.width() + chunk - 1) / chunk;
+                EXPECT_EQ(st.column_pieces, chunks) << threads << " threads, chunks of " << chunk;
+                EXPECT_EQ(st.threads, std::min(threads, chunks)) << threads << " threads, chunks of " << chunk;
             }
         }
     }
 }
 
 TEST(Conformance, CourseReferences) {
-    const auto shared = testing::shared_dir();
-    if (!shared) GTEST_SKIP() << "../shared not found (set RAYCASTER_SHARED_DIR): course references not checked";
-    check_all_engines(load_cases(*shared / "course", "reference"), 5);
+    const auto dir = testing::shared_subdir("course", "course references");
+    if (!dir) return;  // skipped, or failed under CI=true, naming the folder
+    check_all_engines(load_cases(*dir, "reference"), 5);
 }
 
 TEST(Conformance, IndependentModelCases) {
-    const auto shared = testing::shared_dir();
-    if (!shared) GTEST_SKIP() << "../shared not found (set RAYCASTER_SHARED_DIR): conformance cases not checked";
-    check_all_engines(load_cases(*shared / "conformance", "expected"), 60);
+    const auto dir = testing::shared_subdir("conformance", "conformance cases");
+    if (!dir) return;
+    check_all_engines(load_cases(*dir, "expected"), 60);
 }
 
 }  // namespace

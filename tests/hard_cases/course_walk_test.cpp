@@ -148,7 +148,7 @@ Image run_kernel(const detail::Kernel& kernel, const detail::ObstacleMap& map, c
                  Engine engine, int threads) {
     std::vector<detail::PreparedLight> prepared;
     for (const Light& l : lights) prepared.push_back(detail::prepare_light(l, map.bounds()));
-    const detail::RenderJob job{kernel, map.bounds(), prepared, threads};
+    const detail::RenderJob job{.kernel = kernel, .image = map.bounds(), .lights = prepared, .max_threads = threads};
     RenderStats stats;
     switch (engine) {
         case Engine::sequential: return detail::run_sequential(job, stats);
@@ -185,9 +185,9 @@ TEST(CoursePath, ModesKernelEqualsCourseKernelOnRandomScenes) {
 }
 
 TEST(CoursePath, ModesKernelEqualsCourseKernelOnConformanceCases) {
-    const auto shared = testing::shared_dir();
-    if (!shared) GTEST_SKIP() << "../shared not found (set RAYCASTER_SHARED_DIR): conformance cases not checked";
-    const auto dir = *shared / "conformance";
+    const auto found = testing::shared_subdir("conformance", "ModesKernel on the conformance cases");
+    if (!found) return;  // skipped, or failed under CI=true, naming the folder
+    const auto dir = *found;
     std::ifstream in(dir / "cases.json");
     const auto doc = nlohmann::json::parse(in);
     int checked = 0;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -178,38 +179,105 @@ Scene random_scene(std::mt19937& rng, int index) {
     return {std::move(image), std::move(lights), std::move(name)};
 }
 
+// ---- What each path must have done, from RenderStats ------------------------------
+
+// The pruned path accounts for every pair it considers (culled by radius, or lit or
+// shadowed by the sweep, the few that the sweep leaves to the course walk among
+// them), considers no more pairs than the image holds, and walks nothing else.
+::testing::AssertionResult pruned_accounts(const RenderStats& st, const Image& scene, std::size_t lights) {
+    const std::uint64_t all = static_cast<std::uint64_t>(scene.width()) * scene.height() * lights;
+    const std::uint64_t decided = st.culled_by_radius + st.lit + st.shadowed;
+    if (st.pairs_considered == decided && st.pairs_considered <= all && st.walks <= st.lit + st.shadowed &&
+        st.adjacent == 0 && st.obstacle_pixels == 0) {
+        return ::testing::AssertionSuccess();
+    }
+    return ::testing::AssertionFailure() << "pruned path: pairs " << st.pairs_considered << " (image: " << all
+                                         << "), accounted " << decided << " (culled " << st.culled_by_radius
+                                         << ", lit " << st.lit << ", shadowed " << st.shadowed << "), walks "
+                                         << st.walks;
+}
+
+// The columns engine's pieces: one block per thread started, or every chunk of
+// `chunk` columns once (ceil(width / chunk)), with min(max_threads, pieces) threads.
+::testing::AssertionResult ran_pieces(const RenderStats& st, int width, int max_threads, int chunk) {
+    const int pieces = chunk == 0 ? std::min(max_threads, width) : (width + chunk - 1) / chunk;
+    const int threads = std::min(max_threads, pieces);
+    if (st.column_pieces == pieces && st.threads == threads) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "columns engine, chunk " << chunk << ": expected " << pieces
+                                         << " pieces on " << threads << " threads, got " << st.column_pieces << " on "
+                                         << st.threads;
+}
+
+// Adds b's pair counters to a.
+void add_pairs(RenderStats& a, const RenderStats& b) {
+    a.culled_by_radius += b.culled_by_radius;
+    a.lit += b.lit;
+    a.shadowed += b.shadowed;
+    a.walks += b.walks;
+    a.sweep_cells += b.sweep_cells;
+    a.sweep_runs += b.sweep_runs;
+}
+
 TEST(EngineAgreement, RandomScenesAllEnginesMatchTheModel) {
     std::mt19937 rng(20261212);
     constexpr int kScenes = 2500;
     int lit_pixels = 0;  // so that the test cannot pass on all-black images alone
+    RenderStats pruned_total;  // so that the pruned runs are shown to take every shortcut somewhere
     for (int n = 0; n < kScenes; ++n) {
         const Scene s = random_scene(rng, n);
         SCOPED_TRACE(s.name);
         const Image expected = model::render(s.image, s.lights);
         for (const Color c : expected.pixels()) lit_pixels += c != kBlack;
+        const int width = s.image.width();
+        const auto check = [&](const RenderOptions& o, const std::string& what) {
+            RenderStats st;
+            const Image got = render(s.image, s.lights, o, &st);
+            if (!testing::same_image(expected, got))
+                return ::testing::AssertionFailure() << what << ": " << testing::same_image(expected, got).message();
+            const auto path =
+                o.prune ? pruned_accounts(st, s.image, s.lights.size()) : testing::walked_every_pair(st, s.image, s.lights);
+            if (!path) return ::testing::AssertionFailure() << what << ": " << path.message();
+            if (o.engine == Engine::columns) {
+                const auto pieces = ran_pieces(st, width, o.max_threads, o.column_chunk);
+                if (!pieces) return ::testing::AssertionFailure() << what << ": " << pieces.message();
+            }
+            if (o.prune) add_pairs(pruned_total, st);
+            return ::testing::AssertionSuccess();
+        };
 
-        ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::sequential, 1, true})))
-            << "sequential, prune";
-        ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::sequential, 1, false})))
-            << "sequential, no prune";
+        ASSERT_TRUE(check({.engine = Engine::sequential, .max_threads = 1, .prune = true}, "sequential, prune"));
+        ASSERT_TRUE(check({.engine = Engine::sequential, .max_threads = 1, .prune = false}, "sequential, no prune"));
         // Thread counts 1, 2, 3, 7 and more than both the lights and the columns.
         // Every tenth scene runs them all; the others one each, in turn, so that
         // every count meets hundreds of scenes and the sweep stays quick (starting
-        // threads, not rendering, is what costs time here).
-        const int many = std::max(static_cast<int>(s.lights.size()), s.image.width()) + 3;
+        // threads, not rendering, is what costs time here). The columns engine
+        // runs in blocks and, in turn, in chunks of 1, 2 and 5 columns.
+        const int many = std::max(static_cast<int>(s.lights.size()), width) + 3;
         const int counts[] = {1, 2, 3, 7, many};
+        const int chunk = std::array<int, 3>{1, 2, 5}[static_cast<std::size_t>(n % 3)];
         for (int c = 0; c < 5; ++c) {
             if (n % 10 != 0 && c != n % 5) continue;
             const int threads = counts[c];
             for (bool prune : {true, false}) {
-                ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::lights, threads, prune})))
-                    << "lights, " << threads << " threads, prune " << prune;
-                ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::columns, threads, prune})))
-                    << "columns, " << threads << " threads, prune " << prune;
+                const std::string tail = std::to_string(threads) + " threads, prune " + std::to_string(prune);
+                ASSERT_TRUE(
+                    check({.engine = Engine::lights, .max_threads = threads, .prune = prune}, "lights, " + tail));
+                ASSERT_TRUE(
+                    check({.engine = Engine::columns, .max_threads = threads, .column_chunk = 0, .prune = prune},
+                          "columns in blocks, " + tail));
+                ASSERT_TRUE(
+                    check({.engine = Engine::columns, .max_threads = threads, .column_chunk = chunk, .prune = prune},
+                          "columns in chunks of " + std::to_string(chunk) + ", " + tail));
             }
         }
     }
     EXPECT_GT(lit_pixels, 10000);
+    // The pruned path culled, swept (obstacles cut its windows), lit and shadowed.
+    EXPECT_GT(pruned_total.culled_by_radius, 0u);
+    EXPECT_GT(pruned_total.sweep_cells, 0u);
+    EXPECT_GT(pruned_total.sweep_runs, 0u);
+    EXPECT_GT(pruned_total.lit, 0u);
+    EXPECT_GT(pruned_total.shadowed, 0u);
 }
 
 TEST(EngineAgreement, ManyLightsTakeSeveralSweepsOfTheBands) {
@@ -233,7 +301,8 @@ TEST(EngineAgreement, ManyLightsTakeSeveralSweepsOfTheBands) {
         const Image expected = model::render(s.image, s.lights);
         for (const Color c : expected.pixels()) lit_pixels += c != kBlack;
         for (const int threads : {1, 2, 3}) {
-            ASSERT_TRUE(testing::same_image(expected, render(s.image, s.lights, {Engine::lights, threads})))
+            ASSERT_TRUE(testing::same_image(
+                expected, render(s.image, s.lights, {.engine = Engine::lights, .max_threads = threads})))
                 << threads << " threads";
         }
     }
@@ -264,7 +333,8 @@ TEST(HandRender, LightOnItsOwnPixelAndNeighbours) {
     const std::vector<Light> lights{{Color{255, 0, 0}, 1.0, {0, 0}}};
     const Image expected(3, 1, std::vector<Color>{{255, 0, 0}, {93, 0, 0}, {4, 0, 0}});
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
-        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {e, 2}))) << engine_name(e);
+        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {.engine = e, .max_threads = 2})))
+            << engine_name(e);
     }
 }
 
@@ -277,7 +347,8 @@ TEST(HandRender, LightOnAnObstacleIsBlackThereButLightsTheRest) {
     const std::vector<Light> lights{{kWhite, 1.0, {0, 0}}};
     const Image expected(3, 1, std::vector<Color>{kBlack, {93, 93, 93}, {4, 4, 4}});
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
-        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {e, 3}))) << engine_name(e);
+        EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {.engine = e, .max_threads = 3})))
+            << engine_name(e);
     }
 }
 
@@ -298,8 +369,11 @@ TEST(HandRender, WallTwoAwayShadowsAndSceneColourShades) {
     const Image expected(5, 1, std::vector<Color>{{255, 128, 0}, kBlack, {99, 254, 254}, kBlack, kBlack});
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
         for (bool prune : {true, false}) {
-            EXPECT_TRUE(testing::same_image(expected, render(scene, lights, {e, 2, prune})))
+            RenderStats st;
+            EXPECT_TRUE(testing::same_image(
+                expected, render(scene, lights, {.engine = e, .max_threads = 2, .prune = prune}, &st)))
                 << engine_name(e) << " prune " << prune;
+            if (!prune) EXPECT_TRUE(testing::walked_every_pair(st, scene, lights)) << engine_name(e);
         }
     }
 }
@@ -310,7 +384,8 @@ TEST(HandRender, TwoLightsSaturate) {
     const Image scene(1, 1, kWhite);
     const std::vector<Light> lights{{Color{200, 10, 0}, 1.0, {0, 0}}, {Color{100, 20, 255}, 1.0, {0, 0}}};
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
-        EXPECT_EQ(render(scene, lights, {e, 2}).at(0, 0), (Color{255, 30, 255})) << engine_name(e);
+        EXPECT_EQ(render(scene, lights, {.engine = e, .max_threads = 2}).at(0, 0), (Color{255, 30, 255}))
+            << engine_name(e);
     }
 }
 
@@ -322,7 +397,7 @@ TEST(RenderArguments, ThreadCountBelowOneThrowsNamingTheValue) {
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
         for (int bad : {0, -1, -37}) {
             try {
-                render(scene, lights, {e, bad});
+                render(scene, lights, {.engine = e, .max_threads = bad});
                 ADD_FAILURE() << engine_name(e) << " accepted max_threads " << bad;
             } catch (const std::invalid_argument& ex) {
                 EXPECT_NE(std::string(ex.what()).find(std::to_string(bad)), std::string::npos) << ex.what();
@@ -337,9 +412,11 @@ TEST(RenderArguments, ThreadCountBelowOneThrowsNamingTheValue) {
 TEST(RenderArguments, EmptyImageThrows) {
     const std::vector<Light> none;
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
-        EXPECT_THROW(render(Image(), none, {e, 2}), std::invalid_argument) << engine_name(e);
-        EXPECT_THROW(render(Image(0, 5), none, {e, 2}), std::invalid_argument) << engine_name(e);
-        EXPECT_THROW(render(Image(5, 0), none, {e, 2}), std::invalid_argument) << engine_name(e);
+        EXPECT_THROW(render(Image(), none, {.engine = e, .max_threads = 2}), std::invalid_argument) << engine_name(e);
+        EXPECT_THROW(render(Image(0, 5), none, {.engine = e, .max_threads = 2}), std::invalid_argument)
+            << engine_name(e);
+        EXPECT_THROW(render(Image(5, 0), none, {.engine = e, .max_threads = 2}), std::invalid_argument)
+            << engine_name(e);
     }
 }
 
@@ -349,7 +426,7 @@ TEST(RenderArguments, ZeroLightsGiveAllBlack) {
     const Image black(7, 3, kBlack);
     for (Engine e : {Engine::sequential, Engine::lights, Engine::columns}) {
         for (int threads : {1, 4, 20}) {
-            EXPECT_TRUE(testing::same_image(black, render(scene, {}, {e, threads})))
+            EXPECT_TRUE(testing::same_image(black, render(scene, {}, {.engine = e, .max_threads = threads})))
                 << engine_name(e) << ", " << threads << " threads";
         }
     }
@@ -361,13 +438,13 @@ TEST(RenderArguments, StatsCountThreads) {
     const Image scene(5, 2, kWhite);
     const std::vector<Light> lights{{kWhite, 10.0, {1, 1}}, {kWhite, 10.0, {3, 0}}};
     RenderStats stats;
-    render(scene, lights, {Engine::lights, 8}, &stats);
+    render(scene, lights, {.engine = Engine::lights, .max_threads = 8}, &stats);
     EXPECT_EQ(stats.threads, 2);
-    render(scene, lights, {Engine::columns, 8}, &stats);
+    render(scene, lights, {.engine = Engine::columns, .max_threads = 8}, &stats);
     EXPECT_EQ(stats.threads, 5);
-    render(scene, lights, {Engine::columns, 3}, &stats);
+    render(scene, lights, {.engine = Engine::columns, .max_threads = 3}, &stats);
     EXPECT_EQ(stats.threads, 3);
-    render(scene, lights, {Engine::sequential, 8}, &stats);
+    render(scene, lights, {.engine = Engine::sequential, .max_threads = 8}, &stats);
     EXPECT_EQ(stats.threads, 0);
 }
 
