@@ -33,6 +33,12 @@ raycaster_require(CLI11_FOUND libcli11-dev "CLI11")
 raycaster_require(PKG_CONFIG_FOUND pkg-config "pkg-config")
 pkg_check_modules(STB QUIET IMPORTED_TARGET stb)
 raycaster_require(STB_FOUND libstb-dev "stb (stb_image, stb_image_write)")
+# PNG output's deflate (stb_image_write's STBIW_ZLIB_COMPRESS hook, src/image_encode.cpp).
+pkg_check_modules(LIBDEFLATE QUIET IMPORTED_TARGET libdeflate)
+raycaster_require(LIBDEFLATE_FOUND libdeflate-dev "libdeflate")
+# PNG input's decoder (src/png.cpp): decodes into the caller's buffer (docs/io.md).
+pkg_check_modules(SPNG QUIET IMPORTED_TARGET spng)
+raycaster_require(SPNG_FOUND libspng-dev "libspng")
 
 # Warnings, each for what it catches.
 set(RAYCASTER_WARNINGS
@@ -49,6 +55,7 @@ add_library(raycaster STATIC
   src/falloff_steps.cpp
   src/kernel.cpp
   src/light.cpp
+  src/image_encode.cpp
   src/png.cpp
   src/render.cpp
   src/engines/parallel_columns.cpp
@@ -61,25 +68,32 @@ add_library(raycaster STATIC
   src/visibility/fast.cpp
   src/visibility/course_map.cpp)
 add_library(raycaster::raycaster ALIAS raycaster)
+# raycaster/version.hpp: the project version, for --version and for users.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/raycaster/version.hpp @ONLY)
 target_include_directories(raycaster
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(raycaster PRIVATE ${RAYCASTER_WARNINGS} PUBLIC ${RAYCASTER_FP})
 if(RAYCASTER_NATIVE)
   target_compile_options(raycaster PUBLIC -march=native)
 endif()
-target_link_libraries(raycaster PUBLIC Threads::Threads PRIVATE nlohmann_json::nlohmann_json PkgConfig::STB)
+target_link_libraries(raycaster PUBLIC Threads::Threads PRIVATE nlohmann_json::nlohmann_json PkgConfig::STB
+                      PkgConfig::LIBDEFLATE PkgConfig::SPNG)
 set_target_properties(raycaster PROPERTIES EXPORT_NAME raycaster)
 # Consumers of the installed package need C++20 for the public headers too.
 target_compile_features(raycaster PUBLIC cxx_std_20)
 
 # The CLI and the timing harness.
 add_subdirectory(src/apps)
+# The I/O measurements (tools/io_benchmark), not built by default.
+add_subdirectory(tools/io_bench)
 
 # Install: library, headers, CLI and a package config for find_package(raycaster).
 install(TARGETS raycaster EXPORT raycasterTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/raycaster DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/raycaster/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/raycaster)
 install(EXPORT raycasterTargets NAMESPACE raycaster:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycaster)
 configure_package_config_file(cmake/raycasterConfig.cmake.in ${CMAKE_BINARY_DIR}/raycasterConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycaster)

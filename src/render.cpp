@@ -103,7 +103,12 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     RenderStats& s = stats ? *stats : local;
     s = RenderStats{};
     s.prepare_seconds = prepare_seconds;
-    const detail::RenderJob job{*kernel, image, prepared, options.max_threads, options.column_chunk};
+    const detail::RenderJob job{.kernel = *kernel,
+                                .image = image,
+                                .lights = prepared,
+                                .max_threads = options.max_threads,
+                                .column_chunk = options.column_chunk,
+                                .progress = options.progress};
     switch (options.engine) {
         case Engine::sequential: return detail::run_sequential(job, s);
         case Engine::lights: return detail::run_parallel_lights(job, s);
@@ -113,17 +118,16 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
 }
 
 Image raycast_sequential(const Image& scene, const std::vector<Light>& lights) {
-    return render(scene, lights, {Engine::sequential, 1});
+    return render(scene, lights, {.engine = Engine::sequential, .max_threads = 1});
 }
 
 Image raycast_parallel_lights(const Image& scene, const std::vector<Light>& lights, int max_threads) {
-    return render(scene, lights, {Engine::lights, max_threads});
+    return render(scene, lights, {.engine = Engine::lights, .max_threads = max_threads});
 }
 
 Image raycast_parallel_columns(const Image& scene, const std::vector<Light>& lights, int max_threads) {
-    RenderOptions options{Engine::columns, max_threads};
-    options.column_chunk = 0;  // the assignment's contiguous blocks
-    return render(scene, lights, options);
+    // column_chunk 0: the assignment's contiguous blocks.
+    return render(scene, lights, {.engine = Engine::columns, .max_threads = max_threads, .column_chunk = 0});
 }
 
 }  // namespace raycaster

@@ -1,9 +1,10 @@
-// Reading scenes from PNG and writing renders to PNG.
+// Reading scenes from PNG and writing renders to PNG, BMP, TGA or JPEG.
 #pragma once
 
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "raycaster/image.hpp"
 
@@ -37,19 +38,49 @@ Image decode_png(std::span<const std::uint8_t> bytes, const std::string& source,
 // read, std::bad_alloc when memory runs out.
 Image read_png(const std::string& path, std::int64_t max_pixels = kDefaultMaxPixels);
 
-// Encodes an image as PNG (8-bit RGB). Throws std::runtime_error for an empty
-// image or one too large for the encoder (more than about 357 million pixels),
-// std::bad_alloc when memory runs out.
-std::string encode_png(const Image& image);
+// The output formats, all written by stb_image_write as 8-bit RGB.
+enum class ImageFormat {
+    png,   // lossless, deflate by libdeflate at kPngLevel
+    bmp,   // uncompressed 24-bit BMP
+    tga,   // run-length encoded TGA
+    jpg,   // baseline JPEG at kJpegQuality: lossy, so not bit-exact
+};
 
-// Writes an image as PNG atomically: into a temporary file beside `path`
-// ("<path>.tmp.XXXXXX", same directory so the rename cannot cross file systems),
-// flushed to disk, then renamed over `path`. So `path` holds either its old
-// content or the whole new image, also when the process is killed; only a kill
-// during the write itself (after rendering) can leave the temporary file behind.
-// The new file gets mode 0666 minus the umask, like any newly created file.
-// On failure the temporary file is removed and std::runtime_error names `path`
-// and the system's reason.
-void write_png(const std::string& path, const Image& image);
+// libdeflate's compression level for PNG output (1 fastest .. 12 smallest),
+// chosen by tools/io_benchmark: the table is in docs/io.md.
+inline constexpr int kPngLevel = 6;
+
+// JPEG quality for .jpg output (stb_image_write's scale, 1-100).
+inline constexpr int kJpegQuality = 90;
+
+// The format named by the extension of `path`, case-insensitively: .png, .bmp,
+// .tga, .jpg or .jpeg. Throws std::invalid_argument naming `path` and the
+// extension (or its absence) otherwise.
+ImageFormat format_for_path(std::string_view path);
+std::string_view format_name(ImageFormat format);  // "PNG", "BMP", "TGA", "JPEG"
+
+// Encodes an image in `format`. Throws std::runtime_error for an empty image or
+// one too large for the format (PNG: more than about 357 million pixels; TGA and
+// JPEG: a side above 65535; BMP: more than 2 GiB of pixels), std::bad_alloc when
+// memory runs out.
+std::string encode_image(const Image& image, ImageFormat format);
+inline std::string encode_png(const Image& image) { return encode_image(image, ImageFormat::png); }
+
+// Writes an image atomically, in the format its extension names
+// (format_for_path): into a temporary file beside `path` ("<path>.tmp.XXXXXX",
+// same directory so the rename cannot cross file systems), flushed to disk, then
+// renamed over `path`. So `path` holds either its old content or the whole new
+// image, also when the process is killed; only a kill during the write itself
+// (after rendering) can leave the temporary file behind. The encoder writes into
+// the file as it goes (no copy of the whole file in memory). The new file gets
+// mode 0666 minus the umask, like any newly created file.
+// Throws std::invalid_argument for an extension that names no format (before
+// anything is created); on a failed write the temporary file is removed and
+// std::runtime_error names `path` and the system's reason.
+void write_image(const std::string& path, const Image& image);
+void write_image(const std::string& path, const Image& image, ImageFormat format);
+
+// write_image(path, image, ImageFormat::png), whatever the extension.
+inline void write_png(const std::string& path, const Image& image) { write_image(path, image, ImageFormat::png); }
 
 }  // namespace raycaster

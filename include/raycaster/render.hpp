@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -58,6 +59,11 @@ struct RenderOptions {
     Visibility visibility = Visibility::course;  // which visibility rule decides shadows
     Shading shading = Shading::course;           // how contributions are summed
     int samples = 1;  // N: N x N stratified points per receiving pixel (exact visibility); >= 1
+    // Called with the fraction of the work done (0 < fraction <= 1, never
+    // decreasing), once per light, band or column piece finished, never per
+    // pixel; from the engine's threads, one call at a time; empty: no calls.
+    // It must not throw. The CLI draws its progress bar with it.
+    std::function<void(double fraction)> progress = {};
 
     // True when these options ask for nothing but the course model.
     bool course_model() const {

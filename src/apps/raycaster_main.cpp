@@ -14,6 +14,15 @@
 // back during the write, so an interrupted run leaves no temporary file either.
 // A run killed with SIGKILL leaves the earlier output intact.
 //
+// Output: the format follows the extension of -o, case-insensitively: .png
+// (libdeflate level kPngLevel), .bmp, .tga, .jpg or .jpeg (JPEG quality
+// kJpegQuality, lossy); any other extension, or none, is a usage error (exit 2)
+// found before the scene is read.
+//
+// Progress: a render still running after a second draws a progress bar on
+// stderr when stderr is a terminal (never into a pipe or a log file);
+// --progress and --no-progress force it on or off.
+//
 // Limits: a scene may have at most --max-pixels pixels (default 64 Mi = 8192 x
 // 8192), checked from the PNG header before decoding. --threads is a maximum:
 // the engines use at most one thread per light (lights) or per column (columns),
@@ -45,6 +54,7 @@
 #include "raycaster/png.hpp"
 #include "raycaster/quality.hpp"
 #include "raycaster/render.hpp"
+#include "raycaster/version.hpp"
 
 namespace {
 
@@ -180,8 +190,55 @@ void check_output_path(const std::string& output) {
     }
 }
 
-void print_stats(const RenderStats& s, std::ostream& out) {
-    out << "threads            " << s.threads << "\n"
+// The progress bar: drawn on stderr once a render has run for kProgressDelay,
+// redrawn at most every kProgressRedraw, erased when the render ends. The
+// engines call update() one call at a time (RenderOptions::progress).
+class ProgressBar {
+public:
+    static constexpr std::chrono::milliseconds kProgressDelay{1000}, kProgressRedraw{100};
+    static constexpr int kWidth = 40;
+
+    void update(double fraction) {
+        const auto now = clock::now();
+        if (now - start_ < kProgressDelay || (drawn_ && now - last_ < kProgressRedraw)) return;
+        last_ = now;
+        drawn_ = true;
+        const int filled = static_cast<int>(fraction * kWidth);
+        std::string line = "\rrendering [";
+        line.append(static_cast<std::size_t>(filled), '#').append(static_cast<std::size_t>(kWidth - filled), ' ');
+        line += "] " + std::to_string(static_cast<int>(fraction * 100)) + "%";
+        std::fputs(line.c_str(), stderr);
+        std::fflush(stderr);
+    }
+    // Erases the bar, if it was drawn, so that what follows starts a clean line.
+    void finish() {
+        if (!drawn_) return;
+        std::fputs(("\r" + std::string(kWidth + 17, ' ') + "\r").c_str(), stderr);
+        std::fflush(stderr);
+        drawn_ = false;
+    }
+
+private:
+    using clock = std::chrono::steady_clock;
+    clock::time_point start_ = clock::now(), last_{};
+    bool drawn_ = false;
+};
+
+// Where the whole run's time went, measured by the CLI around the library calls.
+struct EndToEnd {
+    double decode_seconds = 0;  // reading and decoding the scene (0 for the embedded one)
+    double render_seconds = 0;  // render(), all its phases
+    double write_seconds = 0;   // encoding and writing the output, flushed to disk
+};
+
+void print_stats(const RenderStats& s, const EndToEnd& e, std::ostream& out) {
+    out << "decode seconds     " << e.decode_seconds << "\n"
+        << "render seconds     " << e.render_seconds << "\n"
+        << "  prepare seconds  " << s.prepare_seconds << "\n"
+        << "  light seconds    " << s.light_seconds << "\n"
+        << "  shade seconds    " << s.shade_seconds << "\n"
+        << "write seconds      " << e.write_seconds << "\n"
+        << "threads            " << s.threads << "\n"
         << "pairs considered   " << s.pairs_considered << "\n"
         << "  obstacle pixels  " << s.obstacle_pixels << "\n"
         << "  culled by radius " << s.culled_by_radius << "\n"
@@ -192,14 +249,12 @@ void print_stats(const RenderStats& s, std::ostream& out) {
         << "  walks            " << s.walks << "\n"
         << "shadowed pairs     " << s.shadowed << "\n"
         << "map cells          " << s.map_cells << "\n"
-        << "steps              " << s.steps << "\n"
-        << "prepare seconds    " << s.prepare_seconds << "\n"
-        << "light seconds      " << s.light_seconds << "\n"
-        << "shade seconds      " << s.shade_seconds << "\n";
+        << "steps              " << s.steps << "\n";
 }
 
 int run(int argc, char** argv) {
     CLI::App app{"raycaster: light a 2D scene with point lights (the course model, bit for bit)"};
+    app.set_version_flag("--version", "raycaster " + std::string(kVersion));
     app.footer("Exit codes: 0 success, 1 runtime or I/O failure (output, memory, threads), "
                "2 bad usage or bad input.");
     std::string scene_path;
@@ -218,7 +273,9 @@ int run(int argc, char** argv) {
     app.add_option("--lights", lights_path, "Lights JSON file: {\"lights\": [{\"x\":..,\"y\":..,"
                                             "\"color\":[r,g,b] or \"#rrggbb\",\"strength\":..}]}");
     app.add_option("--light", light_texts, "A light X,Y,STRENGTH[,#RRGGBB] (white by default); repeatable");
-    app.add_option("-o,--output", output, "Output PNG (written to a temporary file, then renamed)")
+    app.add_option("-o,--output", output,
+                   "Output image, its format by extension: .png, .bmp, .tga, .jpg or .jpeg (JPEG quality " +
+                       std::to_string(kJpegQuality) + "); written to a temporary file, then renamed")
         ->capture_default_str();
     app.add_option("--engine", engine_text, "sequential, lights or columns")
         ->check(CLI::IsMember({"sequential", "lights", "columns"}))
@@ -234,6 +291,11 @@ int run(int argc, char** argv) {
     app.add_option("--max-pixels", max_pixels_text, "Largest scene accepted, in pixels (checked before decoding)")
         ->capture_default_str();
     app.add_flag("--stats", stats, "Print what the render did and where the time went to stderr");
+    bool progress_on = false, progress_off = false;
+    auto* progress_flag =
+        app.add_flag("--progress", progress_on, "Draw a progress bar on stderr even when it is not a terminal");
+    app.add_flag("--no-progress", progress_off, "Never draw a progress bar (default: on a terminal, after 1 s)")
+        ->excludes(progress_flag);
     app.add_flag("--no-prune", no_prune, "Walk every (pixel, light) pair: the slow reference path");
     // Accuracy modes (issue 4): --quality sets all three, explicit flags override it.
     std::string quality_text, visibility_text, shading_text;
@@ -257,6 +319,11 @@ int run(int argc, char** argv) {
         // 0, or a positive count (chunks wider than the image act as one block).
         column_chunk = parse_count(chunk_text, "--column-chunk", true, std::numeric_limits<int>::max());
         if (output.empty()) throw UsageError("--output must not be empty");
+        try {
+            format_for_path(output);
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(std::string("--output ") + e.what());
+        }
     } catch (const CLI::ParseError& e) {
         const int code = app.exit(e);
         return code == 0 ? 0 : kExitUsage;
@@ -267,12 +334,16 @@ int run(int argc, char** argv) {
 
     Image scene;
     std::vector<Light> lights;
+    EndToEnd timing;
+    using clock = std::chrono::steady_clock;
     try {
         if (scene_path.empty()) {
             scene = apps::default_scene();
             if (lights_path.empty() && light_texts.empty()) lights = apps::default_lights();
         } else {
+            const auto t0 = clock::now();
             scene = read_png(scene_path, max_pixels);
+            timing.decode_seconds = std::chrono::duration<double>(clock::now() - t0).count();
         }
         if (!lights_path.empty()) {
             lights = load_lights_file(lights_path);
@@ -306,32 +377,42 @@ int run(int argc, char** argv) {
         std::cerr << "raycaster: error: --samples " << options.samples << " needs --visibility exact\n";
         return kExitUsage;
     }
+    const bool show_progress = progress_on || (!progress_off && ::isatty(STDERR_FILENO) == 1);
+    ProgressBar bar;
+    if (show_progress) options.progress = [&bar](double fraction) { bar.update(fraction); };
     const std::string job = std::to_string(scene.width()) + "x" + std::to_string(scene.height()) + " scene, " +
                             std::to_string(lights.size()) + (lights.size() == 1 ? " light" : " lights");
     try {
         check_output_path(output);
         RenderStats render_stats;
-        const auto t0 = std::chrono::steady_clock::now();
+        const auto t0 = clock::now();
         const Image out = render(scene, lights, options, &render_stats);
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const auto t1 = clock::now();
+        bar.finish();
+        timing.render_seconds = std::chrono::duration<double>(t1 - t0).count();
         {
             const DeferTerminationSignals defer;
-            write_png(output, out);
+            write_image(output, out);
         }
+        timing.write_seconds = std::chrono::duration<double>(clock::now() - t1).count();
         std::cout << "wrote " << output << " (" << job << ", " << engine_name(options.engine) << " engine, "
-                  << seconds * 1e3 << " ms)\n";
-        if (stats) print_stats(render_stats, std::cerr);
+                  << timing.render_seconds * 1e3 << " ms)\n";
+        if (stats) print_stats(render_stats, timing, std::cerr);
     } catch (const std::bad_alloc&) {
+        bar.finish();
         std::cerr << "raycaster: error: out of memory rendering or writing the " << job << "; nothing was written to "
                   << output << "\n";
         return kExitFailure;
     } catch (const std::system_error& e) {
+        bar.finish();
         std::cerr << "raycaster: error: " << e.what() << "; nothing was written to " << output << "\n";
         return kExitFailure;
     } catch (const std::invalid_argument& e) {  // the library refused the input
+        bar.finish();
         std::cerr << "raycaster: error: " << e.what() << "\n";
         return kExitUsage;
     } catch (const std::exception& e) {
+        bar.finish();
         std::cerr << "raycaster: error: " << e.what() << "\n";
         return kExitFailure;
     }

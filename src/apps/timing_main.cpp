@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <string_view>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@
 #include "apps/timing_sum.hpp"
 #include "raycaster/png.hpp"
 #include "raycaster/render.hpp"
+#include "raycaster/version.hpp"
 
 #ifdef RAYCASTER_HAVE_ACCURACY
 #include "apps/accuracy.hpp"
@@ -441,4 +443,11 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return run(argc, argv); }
+int main(int argc, char** argv) {
+    // --version: the CMake project version (raycaster/version.hpp).
+    if (argc == 2 && std::string_view(argv[1]) == "--version") {
+        std::cout << "timing " << raycaster::kVersion << "\n";
+        return 0;
+    }
+    return run(argc, argv);
+}

@@ -2,6 +2,7 @@
 // the shaded result; they differ only in how they share out the work.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "engines/spans.hpp"
@@ -16,6 +17,7 @@ struct RenderJob {
     const std::vector<PreparedLight>& lights;
     int max_threads = 1;
     int column_chunk = 0;  // see RenderOptions::column_chunk
+    std::function<void(double)> progress = {};  // RenderOptions::progress (may be empty)
 };
 
 // The pixels each light can reach, in the kernel's terms.

@@ -14,6 +14,7 @@
 #include <chrono>
 
 #include "engines/engines.hpp"
+#include "engines/progress.hpp"
 #include "engines/split.hpp"
 #include "engines/threads.hpp"
 
@@ -76,6 +77,8 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // columns handed out one at a time to whichever thread asks next, so that a
     // slower core or a costlier region simply takes fewer chunks.
     std::atomic<std::size_t> next_chunk{0};
+    // Progress: each light over a block or chunk, and its shading, one piece.
+    ProgressCounter progress(job.progress, piece_count * (count + 1));
     run_on_threads(threads, [&](std::size_t t) {
         const std::size_t first = split(count, threads, t).begin;
         bool block_done = false;
@@ -93,7 +96,10 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             const auto buffer = std::move(buffers[p]);  // freed once its columns are shaded
             for (std::size_t k = 0; k < count; ++k) {
                 const std::size_t i = (first + k) % count;
-                if (boxes[i].intersect(columns).empty()) continue;
+                if (boxes[i].intersect(columns).empty()) {
+                    progress.advance();
+                    continue;
+                }
                 const LightSetup* setup;
                 {
                     PthreadMutex::Lock lock(setups[i].mutex);
@@ -104,10 +110,12 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     setup = setups[i].setup.get();
                 }
                 job.kernel.light(job.lights[i], setup, columns, *buffer, per_thread[t]);
+                progress.advance();
                 PthreadMutex::Lock lock(setups[i].mutex);
                 if (--setups[i].users == 0) setups[i].setup.reset();
             }
             shade_reached(job, *buffer, boxes, columns, out);
+            progress.advance();
         }
     });
     for (const RenderStats& s : per_thread) add_counts(stats, s);

@@ -18,6 +18,7 @@
 #include <memory>
 
 #include "engines/engines.hpp"
+#include "engines/progress.hpp"
 #include "engines/split.hpp"
 #include "engines/threads.hpp"
 
@@ -71,6 +72,7 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     std::vector<RenderStats> per_thread(threads);
     std::size_t all_sweeps = 0;  // a band is complete once every sweep has been through it
     for (std::size_t t = 0; t < threads; ++t) all_sweeps += sweeps(count, threads, t);
+    ProgressCounter progress(job.progress, band_count * all_sweeps);  // one piece: a sweep over a band
     run_on_threads(threads, [&](std::size_t t) {
         const Range mine = split(count, threads, t);
         for (std::size_t first = mine.begin; first < mine.end; first += kLightsPerSweep) {
@@ -87,6 +89,7 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
                     job.kernel.light(job.lights[i], plans[i - group.begin].get(), rows, *shared, per_thread[t]);
                 }
                 if (++bands[b].visits == all_sweeps) shade_reached(job, *shared, boxes, rows, out);
+                progress.advance();
             };
             // Every band once, starting at this thread's part of the image. A band
             // held by another thread is passed over and tried again on the next

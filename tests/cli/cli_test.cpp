@@ -25,6 +25,7 @@
 
 #include "fuzz/png_bytes.hpp"
 #include "raycaster/png.hpp"
+#include "raycaster/version.hpp"
 #include "test_support.hpp"
 
 extern char** environ;
@@ -170,6 +171,106 @@ TEST(Cli, HelpExitsZero) {
     EXPECT_TRUE(contains(r.out, "--max-pixels")) << r.out;
     EXPECT_TRUE(contains(r.out, "Exit codes: 0 success, 1 runtime or I/O failure")) << r.out;
     EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(Cli, VersionIsTheProjectVersion) {
+    TempDir dir;
+    const Result r = run_cli({"--version"}, dir);
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_EQ(r.out, "raycaster " RAYCASTER_VERSION "\n");
+    EXPECT_TRUE(dir.entries().empty());
+}
+
+// The magic bytes that open each format (their specifications): PNG's 8-byte
+// signature, BMP's "BM", JPEG's SOI marker FF D8 FF; a TGA file has no magic at
+// its start, but byte 2 is the image type (10: run-length encoded true colour).
+TEST(CliFormats, TheExtensionPicksTheFormatWhateverItsCase) {
+    Fixture f;
+    struct Case {
+        const char* name;
+        std::string magic;
+        std::size_t at;
+    };
+    const Case cases[] = {
+        {"a.png", std::string("\x89PNG\r\n\x1a\n", 8), 0}, {"b.PNG", std::string("\x89PNG", 4), 0},
+        {"c.bmp", "BM", 0},  {"d.Bmp", "BM", 0},  {"e.tga", std::string("\x0a", 1), 2},
+        {"f.TGA", std::string("\x0a", 1), 2}, {"g.jpg", "\xff\xd8\xff", 0}, {"h.JPEG", "\xff\xd8\xff", 0},
+    };
+    std::vector<std::string> expected_entries{"lights.json", "scene.png"};
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        const std::string out = f.dir / c.name;
+        const Result r = run_cli({f.scene, "--lights", f.lights, "-o", out}, f.dir);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const std::string bytes = read_file(out);
+        ASSERT_GE(bytes.size(), c.at + c.magic.size());
+        EXPECT_EQ(bytes.substr(c.at, c.magic.size()), c.magic);
+        expected_entries.push_back(c.name);
+    }
+    std::sort(expected_entries.begin(), expected_entries.end());
+    EXPECT_EQ(f.dir.entries(), expected_entries);  // no temporary file left
+    // The PNG is the render itself, bit for bit: the wall black, the light's own
+    // pixel (2, 3) lit at full strength by (255, 200, 100) on white.
+    const Image png = read_png(f.dir / "a.png");
+    EXPECT_EQ(png.at(6, 3), (Color{0, 0, 0}));
+    EXPECT_EQ(png.at(2, 3), (Color{255, 200, 100}));
+    // 24-bit BMP: 54-byte header, rows padded to 4 bytes (12 * 3 = 36), 8 rows.
+    EXPECT_EQ(read_file(f.dir / "c.bmp").size(), 54u + 36u * 8u);
+}
+
+TEST(CliFormats, AnUnknownExtensionIsAUsageErrorNamingIt) {
+    Fixture f;
+    const std::pair<const char*, std::string> cases[] = {
+        {"out.gif", "unknown output extension '.gif' (expected .png, .bmp, .tga, .jpg or .jpeg)"},
+        {"out.PNGX", "unknown output extension '.PNGX' (expected .png, .bmp, .tga, .jpg or .jpeg)"},
+        {"out", "the output has no extension (expected .png, .bmp, .tga, .jpg or .jpeg)"},
+        {".png", "the output has no extension (expected .png, .bmp, .tga, .jpg or .jpeg)"},
+    };
+    for (const auto& [name, message] : cases) {
+        SCOPED_TRACE(name);
+        const std::string out = f.dir / name;
+        const Result r = run_cli({f.scene, "--lights", f.lights, "-o", out}, f.dir);
+        EXPECT_EQ(r.exit_code, 2);
+        EXPECT_EQ(r.err, "raycaster: error: --output " + out + ": " + message + "\nRun with --help for more information.\n");
+        f.expect_nothing_written();
+    }
+}
+
+TEST(CliStats, ShowWhereTheWholeRunsTimeWent) {
+    Fixture f;
+    const Result r = run_cli({f.scene, "--lights", f.lights, "-o", f.out, "--stats"}, f.dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* line : {"decode seconds     ", "render seconds     ", "  prepare seconds  ", "  light seconds    ",
+                             "  shade seconds    ", "write seconds      "}) {
+        EXPECT_TRUE(contains(r.err, std::string("\n") + line) || r.err.rfind(line, 0) == 0) << line << "\n" << r.err;
+    }
+}
+
+// A render of about two seconds (400x400 open scene, one strong light, every pair
+// walked): stderr is a file here, so no bar unless --progress forces one. The
+// bar is erased at the end (a carriage return, blanks, a carriage return).
+TEST(CliProgress, ABarOnlyWhenForcedOutsideATerminal) {
+    TempDir dir;
+    const std::string scene = dir / "open.png", out = dir / "out.png";
+    write_file(scene, make_png(400, 400, 8, PngColor::grey, std::vector<std::uint16_t>(400 * 400, 255)));
+    const std::vector<std::string> args{scene, "--light", "3,390,1e6", "-o", out, "--no-prune"};
+    std::vector<std::string> forced = args;
+    forced.push_back("--progress");
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result bar = run_cli(forced, dir);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_EQ(bar.exit_code, 0) << bar.err;
+    if (seconds < 1.5) GTEST_SKIP() << "the render took " << seconds << " s: too fast to show a bar";
+    EXPECT_TRUE(contains(bar.err, "\rrendering [")) << bar.err;
+    EXPECT_TRUE(contains(bar.err, "%")) << bar.err;
+    EXPECT_EQ(bar.err.back(), '\r') << bar.err;
+    const std::string with_bar = read_file(out);
+    std::vector<std::string> quiet = args;
+    quiet.push_back("--no-progress");
+    const Result none = run_cli(quiet, dir);
+    ASSERT_EQ(none.exit_code, 0) << none.err;
+    EXPECT_EQ(none.err, "");
+    EXPECT_EQ(read_file(out), with_bar);
 }
 
 // ---- Usage errors: exit 2 -------------------------------------------------------------
@@ -446,12 +547,13 @@ TEST(CliOutput, MissingDirectory) {
 
 TEST(CliOutput, OutputIsADirectory) {
     Fixture f;
-    fs::create_directories(f.dir.path() / "odir" / "keep");
-    const Result r = run_cli({f.scene, "--lights", f.lights, "-o", f.dir / "odir"}, f.dir);
+    // A directory with an image's name (the extension is checked first).
+    fs::create_directories(f.dir.path() / "odir.png" / "keep");
+    const Result r = run_cli({f.scene, "--lights", f.lights, "-o", f.dir / "odir.png"}, f.dir);
     EXPECT_EQ(r.exit_code, 1);
-    EXPECT_EQ(r.err, "raycaster: error: " + (f.dir / "odir") + ": cannot write the output: it is a directory\n");
-    EXPECT_TRUE(fs::is_directory(f.dir.path() / "odir" / "keep"));
-    fs::remove_all(f.dir / "odir");
+    EXPECT_EQ(r.err, "raycaster: error: " + (f.dir / "odir.png") + ": cannot write the output: it is a directory\n");
+    EXPECT_TRUE(fs::is_directory(f.dir.path() / "odir.png" / "keep"));
+    fs::remove_all(f.dir / "odir.png");
     f.expect_nothing_written();
 }
 
@@ -515,7 +617,7 @@ TEST(CliKill, SigkillMidRenderLeavesTheEarlierOutputIntact) {
 TEST(CliExhaustion, OutOfMemoryIsReportedWithExit1) {
     if (kSanitized) GTEST_SKIP() << "sanitizer runtimes need more address space than ulimit -v allows";
     // A 3000 x 3000 scene (9 million pixels, far below the default limit) run
-    // under address-space limits from 48 MiB up in steps of 16 MiB until one
+    // under address-space limits from 16 MiB up in steps of 8 MiB until one
     // suffices (a Release build: 1.7 s and 119 MB peak resident, unlimited).
     // Every run below that fails cleanly: exit 1, an out-of-memory message, no
     // output. The low limits fail while the scene is read and decoded, the
@@ -524,7 +626,7 @@ TEST(CliExhaustion, OutOfMemoryIsReportedWithExit1) {
     const std::string scene = dir / "huge.png", out = dir / "out.png";
     write_file(scene, make_png(3000, 3000, 8, PngColor::grey, std::vector<std::uint16_t>(3000 * 3000, 255)));
     bool reading = false, rendering = false, succeeded = false;
-    for (long mib = 48; mib <= 1024 && !succeeded; mib += 16) {
+    for (long mib = 16; mib <= 1024 && !succeeded; mib += 8) {
         SCOPED_TRACE("ulimit -v " + std::to_string(mib) + " MiB");
         const Result r = run_cli_limited(mib * 1024, {scene, "--light", "1,1,100", "-o", out}, dir);
         if (r.exit_code == 0) {

@@ -5,9 +5,10 @@
 #   build-fuzz/tests/fuzz_png -max_total_time=60 <work dir> tests/fuzz/corpus_png
 #   build-fuzz/tests/fuzz_lights -max_total_time=60 <work dir> tests/fuzz/corpus_lights
 # Each target compiles its own copy of the code it exercises, instrumented for
-# coverage and with AddressSanitizer + UndefinedBehaviorSanitizer; the PNG target
-# also compiles stb_image itself from Debian's header, because the libstb shared
-# library is not instrumented (the fuzzer would be blind inside the decoder).
+# coverage and with AddressSanitizer + UndefinedBehaviorSanitizer. The PNG target
+# links Debian's libspng, which is not instrumented: the fuzzer sees the structure
+# checks, the limits and the encoder (src/image_encode.cpp, compiled in), and
+# ASan still catches bad writes into the buffer decode_png hands the decoder.
 option(RAYCASTER_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 # The seed corpora's generator (not built by default: the corpora are committed).
@@ -25,8 +26,9 @@ endif()
 
 set(RAYCASTER_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 
-add_executable(fuzz_png fuzz_png.cpp stb_image_impl.cpp ${PROJECT_SOURCE_DIR}/src/png.cpp)
+add_executable(fuzz_png fuzz_png.cpp ${PROJECT_SOURCE_DIR}/src/png.cpp ${PROJECT_SOURCE_DIR}/src/image_encode.cpp)
 target_include_directories(fuzz_png PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src ${STB_INCLUDE_DIRS})
+target_link_libraries(fuzz_png PRIVATE PkgConfig::SPNG PkgConfig::LIBDEFLATE)
 
 add_executable(fuzz_lights fuzz_lights.cpp ${PROJECT_SOURCE_DIR}/src/light.cpp)
 target_include_directories(fuzz_lights PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)

@@ -1,5 +1,5 @@
 // libFuzzer target: PNG bytes -> decode_png, the scene loader's whole path from
-// bytes to an Image (signature and header checks, stb_image, conversion to RGB).
+// bytes to an Image (signature and header checks, libspng, conversion to RGB).
 //
 // Besides "no crash, no sanitizer report", it checks what decode_png promises:
 // it either throws std::invalid_argument (bad input) or std::bad_alloc, or

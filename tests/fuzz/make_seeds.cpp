@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
     write(png + "palette8.png",
           make_png(4, 2, 8, PngColor::palette, {0, 1, 2, 3, 3, 2, 1, 0}, {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {9, 9, 9}}));
     write(png + "palette2.png", make_png(5, 1, 2, PngColor::palette, {0, 1, 2, 1, 0}, {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}}));
-    // Real deflate (fixed and dynamic Huffman codes) and PNG filters, from stb_image_write.
+    // Real deflate (fixed and dynamic Huffman codes) and PNG filters, from encode_png
+    // (stb_image_write's filters, libdeflate).
     raycaster::Image img(17, 9, raycaster::Color{30, 60, 90});
     for (int y = 0; y < 9; ++y)
         for (int x = 0; x < 17; ++x)
