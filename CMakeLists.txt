@@ -78,8 +78,11 @@ target_compile_options(raycaster PRIVATE ${RAYCASTER_WARNINGS} PUBLIC ${RAYCASTE
 if(RAYCASTER_NATIVE)
   target_compile_options(raycaster PUBLIC -march=native)
 endif()
-target_link_libraries(raycaster PUBLIC Threads::Threads PRIVATE nlohmann_json::nlohmann_json PkgConfig::STB
-                      PkgConfig::LIBDEFLATE PkgConfig::SPNG)
+# stb_image_write is compiled into the library (src/image_encode.cpp): its header
+# only, not Debian's libstb.
+target_include_directories(raycaster PRIVATE ${STB_INCLUDE_DIRS})
+target_link_libraries(raycaster PUBLIC Threads::Threads
+                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::LIBDEFLATE PkgConfig::SPNG)
 set_target_properties(raycaster PROPERTIES EXPORT_NAME raycaster)
 # Consumers of the installed package need C++20 for the public headers too.
 target_compile_features(raycaster PUBLIC cxx_std_20)
@@ -100,6 +103,12 @@ configure_package_config_file(cmake/raycasterConfig.cmake.in ${CMAKE_BINARY_DIR}
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/raycasterConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/raycasterConfig.cmake ${CMAKE_BINARY_DIR}/raycasterConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raycaster)
+# And a pkg-config file, for builds without CMake (a course's Makefile). Its
+# prefix is found from where the file lies (${pcfiledir}), so it stays right
+# under any `cmake --install --prefix`.
+file(RELATIVE_PATH RAYCASTER_PC_UP "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+configure_file(cmake/raycaster.pc.in ${CMAKE_BINARY_DIR}/raycaster.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/raycaster.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 if(RAYCASTER_BUILD_TESTS)
   enable_testing()

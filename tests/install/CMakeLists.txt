@@ -1,6 +1,8 @@
 # The install test: `cmake --install` this build into a prefix inside the build
 # tree, then configure, build and run a small project that only knows that prefix
-# (find_package(raycaster) and raycaster::raycaster), as another project would.
+# (find_package(raycaster) and raycaster::raycaster), as another project would;
+# then the same program built by consumer/Makefile with plain c++ and
+# $(pkg-config --cflags --libs raycaster), as a course's Makefile would.
 # The work is done by install_and_consume.cmake, run with `cmake -P` so that it
 # behaves the same from any build folder and generator.
 add_test(NAME install_and_consume

@@ -37,7 +37,8 @@ run_step("cmake --install into ${PREFIX}"
 foreach(pattern "include/raycaster/raycaster.hpp" "include/raycaster/render.hpp" "bin/raycaster"
                 "lib*/libraycaster.a" "lib*/cmake/raycaster/raycasterConfig.cmake"
                 "lib*/cmake/raycaster/raycasterConfigVersion.cmake"
-                "lib*/cmake/raycaster/raycasterTargets.cmake")
+                "lib*/cmake/raycaster/raycasterTargets.cmake" "lib*/pkgconfig/raycaster.pc"
+                "include/raycaster/version.hpp")
   file(GLOB found "${PREFIX}/${pattern}")
   if(NOT found)
     message(FATAL_ERROR "install test: ${PREFIX}/${pattern} was not installed")
@@ -64,3 +65,19 @@ if(NOT EXISTS "${program}" AND EXISTS "${CONSUMER_BUILD}/${build_type}/raycaster
 endif()
 run_step("run the consumer" "${program}")
 message(STATUS "install test: consumer said: ${last_output}")
+
+# The same consumer without CMake: consumer/Makefile runs
+# c++ main.cpp $(pkg-config --cflags --libs raycaster), with PKG_CONFIG_PATH
+# naming only the prefix's pkgconfig folder.
+find_program(MAKE_PROGRAM NAMES make gmake REQUIRED)
+file(GLOB pc_file "${PREFIX}/lib*/pkgconfig/raycaster.pc")
+get_filename_component(pc_dir "${pc_file}" DIRECTORY)
+set(pc_build "${CONSUMER_BUILD}-pkg-config")
+file(REMOVE_RECURSE "${pc_build}")
+file(MAKE_DIRECTORY "${pc_build}")
+run_step("build the consumer with pkg-config and make"
+         "${CMAKE_COMMAND}" -E env "PKG_CONFIG_PATH=${pc_dir}"
+         "${MAKE_PROGRAM}" -C "${pc_build}" -f "${CONSUMER_SOURCE}/Makefile" "SRC=${CONSUMER_SOURCE}"
+         "CXX=${CXX_COMPILER}")
+run_step("run the pkg-config consumer" "${pc_build}/raycaster_consumer_pc")
+message(STATUS "install test: pkg-config consumer said: ${last_output}")

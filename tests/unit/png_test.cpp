@@ -332,11 +332,11 @@ TEST(DecodePngCorrupt, BadZlibDataAndBadHeaderFields) {
 }
 
 // Regression (found by fuzz_png, tests/fuzz/corpus_png/crash_empty_idat_null_memcpy.png):
-// an IDAT chunk of length 0 before any image data made stb_image call memcpy
-// with a null destination (its data buffer is allocated only for a non-empty
-// chunk): undefined behaviour, reported by UBSan. The PNG format allows empty
-// IDAT chunks, so decode_png drops them before decoding; the image must come out
-// exactly as without them.
+// an IDAT chunk of length 0 before any image data made stb_image (the decoder
+// then) call memcpy with a null destination (its data buffer is allocated only
+// for a non-empty chunk): undefined behaviour, reported by UBSan. The PNG format
+// allows empty IDAT chunks; the image must come out exactly as without them,
+// whichever decoder reads it (libspng now takes them as they are).
 TEST(DecodePngCorrupt, EmptyIdatChunksAreHarmless) {
     const std::string ihdr = testing::png_chunk("IHDR", testing::ihdr_data(2, 1, 8, PngColor::rgb));
     const std::string data = testing::png_chunk("IDAT", testing::zlib_stored(std::string("\0\x01\x02\x03\x04\x05\x06", 7)));

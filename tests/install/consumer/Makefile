@@ -1,0 +1,8 @@
+# The same consumer built as a course's Makefile would build it: no CMake, the
+# installed raycaster found through pkg-config alone (PKG_CONFIG_PATH names the
+# prefix's lib/pkgconfig when it is not a system one). SRC: this folder.
+SRC ?= .
+CXX ?= c++
+
+raycaster_consumer_pc: $(SRC)/main.cpp
+	$(CXX) $(SRC)/main.cpp $$(pkg-config --cflags --libs raycaster) -o $@
