@@ -80,6 +80,11 @@ unsigned int crc_for_stb(const unsigned char* data, int size) {
 namespace raycaster {
 namespace detail {
 
+// stb's filter setting, set once before main (encodes on any thread read it).
+[[maybe_unused]] const bool kPngFilterSet = (stbi_write_force_png_filter = kPngFilter, true);
+
+void set_png_filter_for_measurement(int filter) { stbi_write_force_png_filter = filter; }
+
 bool encode_to(const Image& image, ImageFormat format, ByteSink& sink, int png_level) {
     const std::int64_t w = image.width(), h = image.height();
     const std::string what = std::to_string(w) + "x" + std::to_string(h) + " image as " +

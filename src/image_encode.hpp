@@ -24,4 +24,10 @@ protected:
 // std::bad_alloc when memory runs out. Returns false when the sink failed.
 bool encode_to(const Image& image, ImageFormat format, ByteSink& sink, int png_level = kPngLevel);
 
+// The PNG row filter: -1 lets stb_image_write try all five on every row and keep
+// the one with the smallest sum of absolute values; 0-4 forces none, sub, up,
+// average or Paeth. For tools/io_bench only: it sets a global of stb's, so it
+// must not run while another thread encodes. The library's is kPngFilter.
+void set_png_filter_for_measurement(int filter);
+
 }  // namespace raycaster::detail

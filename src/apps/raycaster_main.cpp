@@ -390,6 +390,7 @@ int run(int argc, char** argv) {
         const auto t1 = clock::now();
         bar.finish();
         timing.render_seconds = std::chrono::duration<double>(t1 - t0).count();
+        scene = Image();  // not needed for the write: its pages go back before the encoder's buffers come
         {
             const DeferTerminationSignals defer;
             write_image(output, out);

@@ -3,7 +3,9 @@
 //
 //   io_bench tile IN.png OUT.png W H      IN repeated to W x H, written by libstb (stb's defaults)
 //   io_bench decode [--reps N] FILE...    decode time per decoder: CSV on stdout
-//   io_bench encode [--reps N] FILE...    encode time and size per encoder and level: CSV on stdout
+//   io_bench encode [--reps N] [--max-level L] FILE...
+//                                         encode time and size per encoder and level (libdeflate's
+//                                         0..L, default 12): CSV on stdout
 //
 // Decoders: raycaster's decode_png (structure checks + stb_image + copy into the
 // Image), stb_image alone, libspng and libpng's simplified API, the last two
@@ -154,7 +156,7 @@ struct CountingSink final : detail::ByteSink {
     }
 };
 
-int encode(int reps, const std::vector<std::string>& files) {
+int encode(int reps, int max_level, const std::vector<std::string>& files) {
     std::cout << "file,width,height,encoder,level,bytes,median_ms,minflt\n";
     for (const std::string& file : files) {
         const Image image = read_png(file, std::int64_t{1} << 40);
@@ -170,7 +172,19 @@ int encode(int reps, const std::vector<std::string>& files) {
             if (!io_bench::stb_default_png(rgb, w, h, png)) throw std::runtime_error("libstb failed");
         });
         row("libstb (stb deflate)", 8, png.size(), base);
-        for (int level = 0; level <= 12; ++level) {
+        // Each forced filter at the library's level.
+        for (int filter = 0; filter <= 4; ++filter) {
+            CountingSink sink;
+            detail::set_png_filter_for_measurement(filter);
+            const Timing t = measure(reps, [&] {
+                sink.bytes = 0;
+                detail::encode_to(image, ImageFormat::png, sink, kPngLevel);
+            });
+            detail::set_png_filter_for_measurement(kPngFilter);
+            const std::string name = "raycaster filter " + std::to_string(filter) + " forced";
+            row(name.c_str(), kPngLevel, sink.bytes, t);
+        }
+        for (int level = 0; level <= max_level; ++level) {
             CountingSink sink;
             const Timing t = measure(reps, [&] {
                 sink.bytes = 0;
@@ -211,18 +225,21 @@ int main(int argc, char** argv) {
         std::vector<std::string> args(argv + 1, argv + argc);
         if (args.size() == 5 && args[0] == "tile") return tile(args[1], args[2], std::stoi(args[3]), std::stoi(args[4]));
         if (args.size() >= 2 && (args[0] == "decode" || args[0] == "encode")) {
-            int reps = 5;
+            int reps = 5, max_level = 12;
             std::vector<std::string> files;
             for (std::size_t i = 1; i < args.size(); ++i) {
                 if (args[i] == "--reps" && i + 1 < args.size()) {
                     reps = std::stoi(args[++i]);
+                } else if (args[i] == "--max-level" && i + 1 < args.size()) {
+                    max_level = std::stoi(args[++i]);
                 } else {
                     files.push_back(args[i]);
                 }
             }
-            return args[0] == "decode" ? decode(reps, files) : encode(reps, files);
+            return args[0] == "decode" ? decode(reps, files) : encode(reps, max_level, files);
         }
-        std::cerr << "usage: io_bench tile IN.png OUT.png W H | decode [--reps N] FILE... | encode [--reps N] FILE...\n";
+        std::cerr << "usage: io_bench tile IN.png OUT.png W H | decode [--reps N] FILE... | "
+                     "encode [--reps N] [--max-level L] FILE...\n";
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "io_bench: " << e.what() << "\n";
