@@ -54,8 +54,8 @@ inline constexpr int kPngLevel = 6;
 // keeps the one with the smallest sum of absolute values; 0-4: none, sub, up,
 // average, Paeth for every row), chosen by tools/io_benchmark (docs/io.md): sub
 // on every row gave smaller files than stb's per-row choice on the course's
-// renders and about the same on an 8192 x 8192 one, in a fifth of the time
-// stb's trial of five filters took.
+// renders and about the same on an 8192 x 8192 one, where it took about half
+// the time of stb's trial of five filters per row.
 inline constexpr int kPngFilter = 1;
 
 // JPEG quality for .jpg output (stb_image_write's scale, 1-100).

@@ -7,14 +7,17 @@
 //                                         encode time and size per encoder and level (libdeflate's
 //                                         0..L, default 12): CSV on stdout
 //
-// Decoders: raycaster's decode_png (structure checks + stb_image + copy into the
-// Image), stb_image alone, libspng and libpng's simplified API, the last two
-// straight into a caller's buffer. Encoders: libstb as Debian builds it (the
-// baseline: its own deflate at level 8), raycaster's (stb_image_write's filters,
-// libdeflate at levels 0-12) and libspng (zlib, its own filter choice).
+// Decoders: raycaster's decode_png (structure checks + libspng into the Image's
+// buffer), stb_image alone, libspng and libpng's simplified API, the last two
+// into a caller's buffer. Encoders: libstb as Debian builds it (the baseline: its
+// own deflate at level 8, its trial of five filters per row), raycaster's
+// (stb_image_write compiled with libdeflate) with each row filter at kPngLevel and
+// at each level with kPngFilter, and libspng (zlib, its own filter choice).
 // Each time is the median of --reps runs after one unmeasured run; minflt is
 // the median count of minor page faults per run (getrusage).
+#ifdef RAYCASTER_HAVE_LIBPNG
 #include <png.h>
+#endif
 #include <spng.h>
 #include <stb_image.h>
 #include <sys/resource.h>
@@ -131,6 +134,7 @@ int decode(int reps, const std::vector<std::string>& files) {
                 check("libspng", reinterpret_cast<const unsigned char*>(px.data()));
                 spng_ctx_free(ctx);
             }));
+#ifdef RAYCASTER_HAVE_LIBPNG
         row("libpng", measure(reps, [&] {
                 png_image image{};
                 image.version = PNG_IMAGE_VERSION;
@@ -144,6 +148,7 @@ int decode(int reps, const std::vector<std::string>& files) {
                 }
                 check("libpng", reinterpret_cast<const unsigned char*>(px.data()));
             }));
+#endif
     }
     return 0;
 }
@@ -172,8 +177,8 @@ int encode(int reps, int max_level, const std::vector<std::string>& files) {
             if (!io_bench::stb_default_png(rgb, w, h, png)) throw std::runtime_error("libstb failed");
         });
         row("libstb (stb deflate)", 8, png.size(), base);
-        // Each forced filter at the library's level.
-        for (int filter = 0; filter <= 4; ++filter) {
+        // stb's per-row trial (-1) and each forced filter, at the library's level.
+        for (int filter = -1; filter <= 4; ++filter) {
             CountingSink sink;
             detail::set_png_filter_for_measurement(filter);
             const Timing t = measure(reps, [&] {
@@ -181,7 +186,8 @@ int encode(int reps, int max_level, const std::vector<std::string>& files) {
                 detail::encode_to(image, ImageFormat::png, sink, kPngLevel);
             });
             detail::set_png_filter_for_measurement(kPngFilter);
-            const std::string name = "raycaster filter " + std::to_string(filter) + " forced";
+            const std::string name = filter < 0 ? std::string("raycaster: stb's trial of 5 filters per row")
+                                                : "raycaster: filter " + std::to_string(filter) + " on every row";
             row(name.c_str(), kPngLevel, sink.bytes, t);
         }
         for (int level = 0; level <= max_level; ++level) {
@@ -190,7 +196,7 @@ int encode(int reps, int max_level, const std::vector<std::string>& files) {
                 sink.bytes = 0;
                 detail::encode_to(image, ImageFormat::png, sink, level);
             });
-            row("raycaster (stb filters + libdeflate)", level, sink.bytes, t);
+            row("raycaster: its filter + libdeflate level", level, sink.bytes, t);
         }
         for (int level : {1, 6, 9}) {
             std::size_t size = 0;
