@@ -11,9 +11,11 @@
 namespace raycaster {
 
 // The largest scene read_png accepts unless told otherwise: 64 megapixels
-// (8192 x 8192). A scene that size, lit by one light on the sequential engine,
-// peaked at 660 MB resident (Release build, the CLI: about 10 bytes per pixel);
-// the CLI's --max-pixels raises or lowers the limit.
+// (8192 x 8192). The CLI rendering a scene that size with 3 lights of 1e4 on the
+// sequential engine peaked at 459 MiB resident, about 7.2 bytes per pixel, and
+// 16384 x 16384 (--max-pixels 268435456) at 1808 MiB, 7.1 bytes per pixel
+// (Release build, tools/io_benchmark, docs/io.md); the CLI's --max-pixels
+// raises or lowers the limit.
 inline constexpr std::int64_t kDefaultMaxPixels = std::int64_t{1} << 26;
 
 // The largest PNG file read_png reads into memory (the decoder takes an int size).
