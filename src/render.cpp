@@ -115,7 +115,8 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
                                 .image = image,
                                 .lights = prepared,
                                 .max_threads = options.max_threads,
-                                .column_chunk = options.column_chunk};
+                                .column_chunk = options.column_chunk,
+                                .progress = options.progress};
     switch (options.engine) {
         case Engine::sequential: return detail::run_sequential(job, s);
         case Engine::lights: return detail::run_parallel_lights(job, s);

@@ -21,6 +21,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,6 +34,7 @@
 #include "apps/timing_sum.hpp"
 #include "raycaster/png.hpp"
 #include "raycaster/render.hpp"
+#include "raycaster/version.hpp"
 
 
 namespace {
@@ -415,4 +417,11 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return run(argc, argv); }
+int main(int argc, char** argv) {
+    // --version: the CMake project version (raycaster/version.hpp).
+    if (argc == 2 && std::string_view(argv[1]) == "--version") {
+        std::cout << "timing " << raycaster::kVersion << "\n";
+        return 0;
+    }
+    return run(argc, argv);
+}

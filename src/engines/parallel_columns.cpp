@@ -15,6 +15,7 @@
 #include <string>
 
 #include "engines/engines.hpp"
+#include "engines/progress.hpp"
 #include "engines/split.hpp"
 #include "engines/threads.hpp"
 
@@ -85,6 +86,8 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                (chunk > 0 ? "chunk of " : "") + index_range("column", "columns", lighting[t].begin, lighting[t].end) +
                ")";
     };
+    // Progress: each light over a block or chunk, and its shading, one piece.
+    ProgressCounter progress(job.progress, piece_count * (count + 1));
     run_on_threads(threads, [&](std::size_t t) {
         const std::size_t first = split(count, threads, t).begin;
         bool block_done = false;
@@ -103,7 +106,10 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             const auto buffer = std::move(buffers[p]);  // freed once its columns are shaded
             for (std::size_t k = 0; k < count; ++k) {
                 const std::size_t i = (first + k) % count;
-                if (boxes[i].intersect(columns).empty()) continue;
+                if (boxes[i].intersect(columns).empty()) {
+                    progress.advance();
+                    continue;
+                }
                 const LightSetup* setup;
                 {
                     PthreadMutex::Lock lock(setups[i].mutex);
@@ -114,11 +120,13 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     setup = setups[i].setup.get();
                 }
                 job.kernel.light(job.lights[i], setup, columns, *buffer, per_thread[t]);
+                progress.advance();
                 PthreadMutex::Lock lock(setups[i].mutex);
                 if (--setups[i].users == 0) setups[i].setup.reset();
             }
             shade_reached(job, *buffer, boxes, columns, out);
             ++taken[t];
+            progress.advance();
         }
     }, share);
     for (const RenderStats& s : per_thread) add_counts(stats, s);

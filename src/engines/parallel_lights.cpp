@@ -19,6 +19,7 @@
 #include <string>
 
 #include "engines/engines.hpp"
+#include "engines/progress.hpp"
 #include "engines/split.hpp"
 #include "engines/threads.hpp"
 
@@ -78,6 +79,7 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
         return "light engine, thread " + std::to_string(t) + " of " + std::to_string(threads) + " (" +
                index_range("light", "lights", mine.begin, mine.end) + ")";
     };
+    ProgressCounter progress(job.progress, band_count * all_sweeps);  // one piece: a sweep over a band
     run_on_threads(threads, [&](std::size_t t) {
         const Range mine = split(count, threads, t);
         for (std::size_t first = mine.begin; first < mine.end; first += kLightsPerSweep) {
@@ -94,6 +96,7 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
                     job.kernel.light(job.lights[i], plans[i - group.begin].get(), rows, *shared, per_thread[t]);
                 }
                 if (++bands[b].visits == all_sweeps) shade_reached(job, *shared, boxes, rows, out);
+                progress.advance();
             };
             // Every band once, starting at this thread's part of the image. A band
             // held by another thread is passed over and tried again on the next

@@ -6,6 +6,8 @@
 // positional spelling with the real compiler and expects the error.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "raycaster/render.hpp"
 
 namespace raycaster {
@@ -31,8 +33,18 @@ static_assert(BraceInitializable<>);
 static_assert(BraceInitializable<RenderOptions>);
 static_assert(std::is_default_constructible_v<RenderOptions>);
 static_assert(std::is_copy_constructible_v<RenderOptions> && std::is_copy_assignable_v<RenderOptions>);
-// The guard costs no space: seven 4-byte fields (prune padded to 4).
-static_assert(sizeof(RenderOptions) == 7 * sizeof(int));
+// The guard costs no space: the same fields without it take as much.
+struct SameFieldsUnguarded {
+    Engine engine;
+    int max_threads;
+    int column_chunk;
+    bool prune;
+    Visibility visibility;
+    Shading shading;
+    int samples;
+    std::function<void(double)> progress;
+};
+static_assert(sizeof(RenderOptions) == sizeof(SameFieldsUnguarded));
 
 TEST(RenderOptionsGuard, DesignatedInitializersSetExactlyTheNamedFields) {
     const RenderOptions o{.engine = Engine::columns, .max_threads = 3, .column_chunk = 5, .prune = false};

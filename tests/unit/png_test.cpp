@@ -290,11 +290,9 @@ TEST(DecodePngCorrupt, DamagedBytesFailTheCrc) {
               "test.png: corrupt PNG file (bad chunk type at byte 33)");
 }
 
-// A decoder failure names the file and gives stb_image's reason after "not a
-// readable PNG: " (its header scan, stbi_info) or "cannot decode PNG: " (the
-// decode). The reasons below are read from stb_image's checks, case by case. A
-// header-scan failure always reads "unknown image type": stbi_info tries every
-// format it knows after PNG refuses, and that is the reason it sets last.
+// A decoder failure names the file and gives libspng's reason (spng_strerror)
+// after "not a readable PNG: " (its header read) or "cannot decode PNG: " (the
+// decode). The reasons below are libspng's for each case.
 std::string decoder_message(const std::string& step, const std::string& reason) {
     return "test.png: " + step + ": " + reason;
 }
@@ -307,42 +305,41 @@ TEST(DecodePngCorrupt, BadZlibDataAndBadHeaderFields) {
         decode(testing::kPngSignature + ihdr + testing::png_chunk("IDAT", "garbage, not zlib") +
                testing::png_chunk("IEND", ""));
     }),
-              decoder_message("cannot decode PNG", "bad zlib header"));
+              decoder_message("cannot decode PNG", "IDAT stream error"));
     // A zlib stream holding 4 bytes, where 2 rows of 2 RGB pixels need 2 * (1 + 6) = 14.
     EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature + ihdr + testing::png_chunk("IDAT", testing::zlib_stored("\0abc")) +
                testing::png_chunk("IEND", ""));
     }),
-              decoder_message("cannot decode PNG", "not enough pixels"));
+              decoder_message("cannot decode PNG", "IDAT stream too short"));
     // Bit depth 7 does not exist; nor does colour type 5 (odd, and not 3): both
-    // refused by the header scan.
+    // refused by the header read.
     EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature + testing::png_chunk("IHDR", testing::ihdr_data(2, 2, 7, PngColor::grey)) +
                testing::png_chunk("IEND", ""));
     }),
-              decoder_message("not a readable PNG", "unknown image type"));
+              decoder_message("not a readable PNG", "invalid bit depth"));
     EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature +
                testing::png_chunk("IHDR", testing::ihdr_data(2, 2, 8, static_cast<PngColor>(5))) +
                testing::png_chunk("IEND", ""));
     }),
-              decoder_message("not a readable PNG", "unknown image type"));
-    // A palette image without its palette: refused at the first IDAT, which the
-    // header scan reaches.
+              decoder_message("not a readable PNG", "invalid color type"));
+    // A palette image without its palette: refused when its data is decoded.
     EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature + testing::png_chunk("IHDR", testing::ihdr_data(1, 1, 8, PngColor::palette)) +
                testing::png_chunk("IDAT", testing::zlib_stored(std::string("\0\0", 2))) +
                testing::png_chunk("IEND", ""));
     }),
-              decoder_message("not a readable PNG", "unknown image type"));
+              decoder_message("cannot decode PNG", "missing PLTE for indexed image"));
 }
 
 // Regression (found by fuzz_png, tests/fuzz/corpus_png/crash_empty_idat_null_memcpy.png):
-// an IDAT chunk of length 0 before any image data made stb_image call memcpy
-// with a null destination (its data buffer is allocated only for a non-empty
-// chunk): undefined behaviour, reported by UBSan. The PNG format allows empty
-// IDAT chunks, so decode_png drops them before decoding; the image must come out
-// exactly as without them.
+// an IDAT chunk of length 0 before any image data made stb_image (the decoder
+// then) call memcpy with a null destination (its data buffer is allocated only
+// for a non-empty chunk): undefined behaviour, reported by UBSan. The PNG format
+// allows empty IDAT chunks; the image must come out exactly as without them,
+// whichever decoder reads it (libspng now takes them as they are).
 TEST(DecodePngCorrupt, EmptyIdatChunksAreHarmless) {
     const std::string ihdr = testing::png_chunk("IHDR", testing::ihdr_data(2, 1, 8, PngColor::rgb));
     const std::string data = testing::png_chunk("IDAT", testing::zlib_stored(std::string("\0\x01\x02\x03\x04\x05\x06", 7)));
@@ -354,11 +351,10 @@ TEST(DecodePngCorrupt, EmptyIdatChunksAreHarmless) {
         EXPECT_EQ(img.at(0, 0), (Color{1, 2, 3}));
         EXPECT_EQ(img.at(1, 0), (Color{4, 5, 6}));
     }
-    // Only empty IDAT chunks: no image data at all, refused with the decoder's reason.
-    // The empty chunks are dropped, so the header scan passes (it stops at IEND) and
-    // the decode finds no IDAT.
+    // Only empty IDAT chunks: no image data at all, refused with the decoder's reason
+    // (libspng finds the zlib stream empty).
     EXPECT_EQ(invalid_argument_message([&] { decode(testing::kPngSignature + ihdr + empty + iend); }),
-              decoder_message("cannot decode PNG", "no IDAT"));
+              decoder_message("cannot decode PNG", "IDAT stream too short"));
 }
 
 // Every file of the fuzzers' seed corpus either decodes or is refused with
