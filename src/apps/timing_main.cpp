@@ -417,11 +417,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    // --version: the CMake project version (raycaster/version.hpp).
-    if (argc == 2 && std::string_view(argv[1]) == "--version") {
-        std::cout << "timing " << raycaster::kVersion << "\n";
-        return 0;
-    }
-    return run(argc, argv);
-}
+int main(int argc, char** argv) { return run(argc, argv); }

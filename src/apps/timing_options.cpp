@@ -1,5 +1,7 @@
 #include "apps/timing_options.hpp"
 
+#include "raycaster/version.hpp"
+
 #include <algorithm>
 #include <limits>
 
@@ -78,6 +80,7 @@ std::unique_ptr<CLI::App> timing_app(TimingOptions& o) {
         "measured run (\"# key: value\" context lines first); or the Task 0 array-sum lab (--sum); or the "
         "accuracy study (--accuracy)",
         "timing");
+    app->set_version_flag("--version", "timing " + std::string(kVersion));
     app->footer(
         "Lists are comma-separated; the product of the sweep lists is measured. With none of --sizes, --lights,\n"
         "--densities, --threads, --layouts, --scene: the study's four default sweeps (threads, size, lights,\n"
