@@ -11,6 +11,7 @@
 
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
+#include "bits.hpp"
 #include "engines/spans.hpp"
 #include "falloff_steps.hpp"
 #include "visibility/exact.hpp"
@@ -19,25 +20,31 @@
 namespace raycaster::detail {
 
 ObstacleMap::ObstacleMap(const Image& scene) : width_(scene.width()), height_(scene.height()) {
-    flags_.resize(scene.pixels().size());
-    row_words_ = (static_cast<std::size_t>(width_) + 63) / 64;
-    column_words_ = (static_cast<std::size_t>(height_) + 63) / 64;
-    row_bits_.assign(row_words_ * static_cast<std::size_t>(height_), 0);
-    column_bits_.assign(column_words_ * static_cast<std::size_t>(width_), 0);
+    allocate();
     mark_solid(scene, bounds());
+    build_bits(bounds());
     build_summed_area();
 }
 
 ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active)
     : width_(scene.width()), height_(scene.height()) {
-    flags_.resize(scene.pixels().size());
+    allocate();
+    std::vector<Box> wider = active;
+    for (Box& b : wider) b = Box{b.x0 - 2, b.y0 - 2, b.x1 + 2, b.y1 + 2};
+    Box marked;
+    for_each_covered_run(wider, bounds(), [&](Box run) {
+        mark_solid(scene, run);
+        marked = marked.unite(run);
+    });
+    build_bits(marked);
+}
+
+void ObstacleMap::allocate() {
+    flags_.resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
     row_words_ = (static_cast<std::size_t>(width_) + 63) / 64;
     column_words_ = (static_cast<std::size_t>(height_) + 63) / 64;
     row_bits_.assign(row_words_ * static_cast<std::size_t>(height_), 0);
     column_bits_.assign(column_words_ * static_cast<std::size_t>(width_), 0);
-    std::vector<Box> wider = active;
-    for (Box& b : wider) b = Box{b.x0 - 2, b.y0 - 2, b.x1 + 2, b.y1 + 2};
-    for_each_covered_run(wider, bounds(), [&](Box run) { mark_solid(scene, run); });
 }
 
 void ObstacleMap::mark_solid(const Image& scene, Box run) {
@@ -45,15 +52,58 @@ void ObstacleMap::mark_solid(const Image& scene, Box run) {
         const Color* px = scene.pixels().data() + index(run.x0, y);
         std::uint8_t* f = flags_.data() + index(run.x0, y);
         const int n = run.x1 - run.x0;
-        std::uint64_t* bits = row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
+        std::uint64_t count = 0;
         for (int i = 0; i < n; ++i) {
-            const bool s = is_obstacle(px[i]);
-            f[i] = s ? kSolid : 0;
-            if (!s) continue;
-            ++count_;
-            const auto x = static_cast<std::size_t>(run.x0 + i);
-            bits[x >> 6] |= std::uint64_t{1} << (x & 63);
-            column_bits_[x * column_words_ + (static_cast<std::size_t>(y) >> 6)] |= std::uint64_t{1} << (y & 63);
+            const std::uint8_t s = is_obstacle(px[i]) ? kSolid : 0;
+            f[i] = s;
+            count += s;
+        }
+        count_ += count;
+    }
+}
+
+void ObstacleMap::build_bits(Box area) {
+    if (area.empty() || count_ == 0) return;
+    // Rows: the flags of `area` packed 16 at a time (cells outside the marked runs
+    // are 0), then the columns as the 64 x 64 blocks of the rows, transposed.
+    for (int y = area.y0; y < area.y1; ++y) {
+        const std::uint8_t* f = flags_.data() + index(0, y);
+        std::uint64_t* bits = row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
+        const auto set16 = [bits](int x, std::uint64_t mask) {  // bits x..x + 15 from mask
+            const auto w = static_cast<std::size_t>(x) >> 6;
+            const int off = x & 63;
+            bits[w] |= mask << off;
+            if (off > 48) bits[w + 1] |= mask >> (64 - off);
+        };
+        int x = area.x0;
+#ifdef __SSE2__
+        for (; x + 16 <= area.x1; x += 16) {
+            const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(f + x));
+            const int mask = _mm_movemask_epi8(_mm_cmpgt_epi8(v, _mm_setzero_si128()));
+            if (mask != 0) set16(x, static_cast<std::uint64_t>(mask));
+        }
+#endif
+        for (; x < area.x1; ++x) {
+            if (f[x] & kSolid) bits[static_cast<std::size_t>(x) >> 6] |= std::uint64_t{1} << (x & 63);
+        }
+    }
+    std::uint64_t block[64];
+    const auto by0 = static_cast<std::size_t>(area.y0) / 64, by1 = (static_cast<std::size_t>(area.y1) + 63) / 64;
+    const auto bx0 = static_cast<std::size_t>(area.x0) / 64, bx1 = (static_cast<std::size_t>(area.x1) + 63) / 64;
+    const auto height = static_cast<std::size_t>(height_), width = static_cast<std::size_t>(width_);
+    for (std::size_t by = by0; by < by1; ++by) {
+        for (std::size_t bx = bx0; bx < bx1; ++bx) {
+            bool any = false;
+            for (std::size_t r = 0; r < 64; ++r) {  // block[r] bit c: cell (64 bx + c, 64 by + r)
+                const std::size_t y = by * 64 + r;
+                block[r] = y < height ? row_bits_[y * row_words_ + bx] : 0;
+                any = any || block[r] != 0;
+            }
+            if (!any) continue;
+            transpose64(block);  // block[c] bit r: the same cell
+            for (std::size_t c = 0; c < 64 && bx * 64 + c < width; ++c) {
+                column_bits_[(bx * 64 + c) * column_words_ + by] = block[c];
+            }
         }
     }
 }

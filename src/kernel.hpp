@@ -116,7 +116,9 @@ private:
 
     int width_;
     int height_;
+    void allocate();
     void mark_solid(const Image& scene, Box run);
+    void build_bits(Box area);  // row and column bits from the flags of `area`
     void build_summed_area();
 
     std::uint64_t count_ = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "bits.hpp"
 #include "raycaster/walk.hpp"
 
 namespace raycaster::detail {
@@ -29,22 +30,6 @@ void VisibilityMask::set_run(int y, int x0, int x1) {
     row[wb] |= last;
 }
 
-namespace {
-
-// Transposes a 64 x 64 bit matrix in place: bit c of word r swaps with bit r of
-// word c (blocks of 32, 16, ..., 1 swapped across the diagonal in turn).
-void transpose64(std::uint64_t a[64]) {
-    std::uint64_t m = 0x00000000FFFFFFFFull;
-    for (int j = 32; j != 0; j >>= 1, m ^= (m << j)) {
-        for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
-            const std::uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
-            a[k | j] ^= t;
-            a[k] ^= t << j;
-        }
-    }
-}
-
-}  // namespace
 
 void VisibilityMask::merge_transposed(const VisibilityMask& t) {
     const std::size_t t_words = t.row_bits_ >> 6, words = row_bits_ >> 6;
