@@ -177,8 +177,8 @@ private:
     std::vector<Cell> cells_;
 };
 
-// Work for one light that does not depend on the region being lit (a shadow map,
-// say): built once by Kernel::plan and shared read-only by every thread.
+// Work for one light that does not depend on the region being lit (its visibility
+// mask, say): built once by Kernel::plan and shared read-only by every thread.
 class LightSetup {
 public:
     virtual ~LightSetup() = default;

@@ -47,12 +47,13 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     };
     std::vector<std::unique_ptr<LightBuffer>> buffers(piece_count);
     for (std::size_t p = 0; p < piece_count; ++p) buffers[p] = job.kernel.make_buffer(piece_box(p));
-    // Each light's region-independent setup (its shadow map) is built once, by the
+    // Each light's region-independent setup (its sweep's mask) is built once, by the
     // first block that needs it, and shared: block t visits the lights starting
-    // at its own offset, so the blocks build different lights' maps at the same
-    // time. Visiting order does not matter: the buffer's addition is order-free.
-    // Each setup is freed as soon as the last block that needs it is done, so the
-    // shadow maps alive at once stay few however many lights there are.
+    // at its own offset, so the blocks sweep different lights at the same time.
+    // Each block adds only the runs inside its columns. Visiting order does not
+    // matter: the buffer's addition is order-free. Each setup is freed as soon as
+    // the last block that needs it is done, so the masks alive at once stay few
+    // however many lights there are.
     struct Shared {
         PthreadMutex mutex;
         bool built = false;

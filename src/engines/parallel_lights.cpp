@@ -28,14 +28,15 @@ namespace {
 
 // Bands per thread: enough for the threads to stay apart and pass each other.
 // Within those, bands are as tall as allowed: each band cycles through every light's
-// shadow map, so taller bands reuse each map from cache over more rows (on
-// large.png, 8 lights, one thread, cachegrind counted 816k first-level data misses
-// with 8-row bands, 673k with 64, and 648k for the sequential engine).
+// plan (its visibility mask), so taller bands reuse each plan from cache over more
+// rows (measured with the shadow maps the masks replaced: on large.png, 8 lights,
+// one thread, cachegrind counted 816k first-level data misses with 8-row bands,
+// 673k with 64, and 648k for the sequential engine).
 constexpr int kBandsPerThread = 8;
 constexpr int kMinBandRows = 8, kMaxBandRows = 64;
 
 // A thread sweeps the bands once per group of this many of its lights, holding
-// only that group's plans (a shadow map can take a megabyte): memory stays bounded
+// only that group's plans (a light's mask is a bit per pixel of its reach): memory stays bounded
 // however many lights there are.
 constexpr std::size_t kLightsPerSweep = 8;
 
