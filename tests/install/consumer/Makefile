@@ -4,5 +4,7 @@
 SRC ?= .
 CXX ?= c++
 
+# CXXFLAGS and LDFLAGS come from the environment, as in any Makefile (the
+# sanitizer test presets set them, so that the consumer links the same runtime).
 raycaster_consumer_pc: $(SRC)/main.cpp
-	$(CXX) $(SRC)/main.cpp $$(pkg-config --cflags --libs raycaster) -o $@
+	$(CXX) $(CXXFLAGS) $(SRC)/main.cpp $$(pkg-config --cflags --libs raycaster) $(LDFLAGS) -o $@
