@@ -176,9 +176,9 @@ Box CourseKernel::reach(const PreparedLight& light) const { return prune_ ? ligh
 namespace {
 
 // With pruning, the sweep decides which pixels the light reaches. Rule 2's
-// contribution is read from a table by d^2 when the light's reach holds fewer d^2
-// than it has receivers (a faint light), or from steps over many pixels, and
-// otherwise computed with exp() per pixel.
+// contribution is read from a table by d^2 when the light's reach holds few d^2
+// (a faint light), or from steps over many pixels, and otherwise computed with
+// exp() per pixel: whichever takes the fewest exp() calls.
 struct CourseSetup final : LightSetup {
     VisibilityMask lit;
     std::vector<Color> by_d2;  // by_d2[d2] for d2 <= max_d2, or empty
@@ -222,14 +222,17 @@ std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& pr
     plan->lit = sweep_visibility(obstacles_, prepared.light.position, receivers, prepared.max_d2,
                                  visibility_ == Visibility::exact ? SweepModel::exact : SweepModel::course, counts);
     add_sweep_counts(stats, counts);
+    // The cheapest way to rule 2: a table costs max_d2 + 1 exp() calls, the steps
+    // about four per level, exp() per pixel one per receiver.
     const Light& light = prepared.light;
-    if (prepared.max_d2 < receivers.area()) {
+    const std::int64_t step_cost = kStepsReceiversPerLevel * FalloffSteps::levels(light.color);
+    if (prepared.max_d2 < std::min(receivers.area(), step_cost)) {
         plan->by_d2.resize(static_cast<std::size_t>(prepared.max_d2) + 1);
         for (std::int64_t d2 = 0; d2 <= prepared.max_d2; ++d2) {
             plan->by_d2[static_cast<std::size_t>(d2)] = contribution(light.color, falloff(d2, light.strength));
         }
     } else if (light.strength <= FalloffSteps::kMaxStrength &&
-               receivers.area() >= kStepsReceiversPerLevel * FalloffSteps::levels(light.color)) {
+               receivers.area() >= step_cost) {
         plan->steps.emplace(light.color, light.strength, prepared.max_d2);
     }
     return plan;

@@ -11,6 +11,7 @@
 //
 // Exit codes: 0 success; 1 a render failed or a library render differed from the
 // course-exact image; 2 bad usage (CLI11's message), or a part that is not built.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -417,4 +418,15 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return run(argc, argv); }
+int main(int argc, char** argv) {
+    // Repeated renders in one process: glibc would hand the freed accumulators and
+    // images back to the kernel between renders (heap trimming, or mmap for large
+    // blocks) and fault every page in again in the next, so that which render paid
+    // for page faults depended on the order of earlier allocations (large_dense.png,
+    // 8 lights of 1e5, sequential: 4.1 ms with the faults, 1.3 ms without). Keeping
+    // freed memory measures the render itself; the whole process, faults included,
+    // is measured separately (tools/io_benchmark --end-to-end).
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    return run(argc, argv);
+}
