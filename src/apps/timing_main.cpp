@@ -375,6 +375,18 @@ int run(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app->exit(e) == 0 ? 0 : kExitUsage;  // --help prints the help and exits 0
     }
+    if (options.reps + options.warmup > 1) {
+        // Repeated renders in one process: glibc would hand the freed accumulators
+        // and images back to the kernel between renders (heap trimming, or mmap for
+        // large blocks) and fault every page in again in the next, so that which
+        // render paid for page faults depended on the order of earlier allocations
+        // (large_dense.png, 8 lights of 1e5, sequential: 4.1 ms with the faults,
+        // 1.1 ms without). Keeping freed memory measures the render itself; a single
+        // render (the benchmark's memory check) keeps glibc's defaults, and the whole
+        // process, faults included, is measured by tools/io_benchmark --end-to-end.
+        mallopt(M_TRIM_THRESHOLD, 1 << 30);
+        mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    }
     const std::vector<std::string> args(argv + 1, argv + argc);
     std::vector<std::string> command = {"timing"};
     command.insert(command.end(), args.begin(), args.end());
@@ -418,15 +430,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    // Repeated renders in one process: glibc would hand the freed accumulators and
-    // images back to the kernel between renders (heap trimming, or mmap for large
-    // blocks) and fault every page in again in the next, so that which render paid
-    // for page faults depended on the order of earlier allocations (large_dense.png,
-    // 8 lights of 1e5, sequential: 4.1 ms with the faults, 1.3 ms without). Keeping
-    // freed memory measures the render itself; the whole process, faults included,
-    // is measured separately (tools/io_benchmark --end-to-end).
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    mallopt(M_MMAP_THRESHOLD, 1 << 30);
-    return run(argc, argv);
-}
+int main(int argc, char** argv) { return run(argc, argv); }
