@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "raycaster/image.hpp"
@@ -244,6 +245,20 @@ private:
     Visibility visibility_;
 };
 
+// The pixels [x0, x1) of row y of `box` within squared distance max_d2 of `from`:
+// |dx| <= reach, the largest with dx^2 <= max_d2 - dy^2; x0 == x1 when none is
+// (max_d2 = INT64_MAX: no cull).
+inline std::pair<int, int> row_within(Box box, PixelLocation from, std::int64_t max_d2, int y) {
+    const std::int64_t dy = y - from.y;
+    const std::int64_t left = max_d2 - dy * dy;
+    if (left < 0) return {box.x0, box.x0};
+    constexpr std::int64_t kNoCull = std::int64_t{1} << 62;  // beyond any image's d^2
+    const std::int64_t reach = left >= kNoCull ? kNoCull : integer_sqrt(left);
+    const int x0 = static_cast<int>(std::max<std::int64_t>(box.x0, from.x - reach));
+    const int x1 = static_cast<int>(std::min<std::int64_t>(box.x1, from.x + reach + 1));
+    return {x0, std::max(x0, x1)};
+}
+
 // The loop every kernel runs over a light's box: visits each pixel the light could
 // still change, counting the others into `stats` (pairs_considered, obstacle_pixels,
 // culled_by_radius, saturated). A pixel is skipped when d^2 exceeds max_d2 (pass
@@ -261,18 +276,8 @@ void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box,
     std::uint64_t solid = 0, saturated = 0, culled = 0;
     for (int y = box.y0; y < box.y1; ++y) {
         const std::int64_t dy = y - from.y;
-        // The row's pixels within the cull: |dx| <= reach, the largest with
-        // dx^2 <= max_d2 - dy^2 (none when that is negative).
-        const std::int64_t left = max_d2 - dy * dy;
-        if (left < 0) {
-            culled += static_cast<std::uint64_t>(width);
-            continue;
-        }
-        constexpr std::int64_t kNoCull = std::int64_t{1} << 62;  // beyond any image's d^2
-        const std::int64_t reach = left >= kNoCull ? kNoCull : integer_sqrt(left);
-        const int x0 = static_cast<int>(std::max<std::int64_t>(box.x0, from.x - reach));
-        const int x1 = static_cast<int>(std::min<std::int64_t>(box.x1, from.x + reach + 1));
-        culled += static_cast<std::uint64_t>(width - std::max(0, x1 - x0));
+        const auto [x0, x1] = row_within(box, from, max_d2, y);
+        culled += static_cast<std::uint64_t>(width - (x1 - x0));
         if (x0 >= x1) continue;
         const std::uint8_t* flags = obstacles.row(y);
         Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)
@@ -310,12 +315,7 @@ void accumulate_runs(const Mask& mask, Box box, PixelLocation from, std::int64_t
     if (box.empty()) return;
     std::uint64_t within = 0, count = 0;
     for (int y = box.y0; y < box.y1; ++y) {
-        const std::int64_t dy = y - from.y;
-        const std::int64_t left = max_d2 - dy * dy;
-        if (left < 0) continue;
-        const std::int64_t r = integer_sqrt(left);
-        const int x0 = static_cast<int>(std::max<std::int64_t>(box.x0, from.x - r));
-        const int x1 = static_cast<int>(std::min<std::int64_t>(box.x1, from.x + r + 1));
+        const auto [x0, x1] = row_within(box, from, max_d2, y);
         if (x0 >= x1) continue;
         within += static_cast<std::uint64_t>(x1 - x0);
         Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)

@@ -35,7 +35,6 @@
 #include "apps/timing_sum.hpp"
 #include "raycaster/png.hpp"
 #include "raycaster/render.hpp"
-#include "raycaster/version.hpp"
 
 
 namespace {

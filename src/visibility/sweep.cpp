@@ -52,15 +52,6 @@ void VisibilityMask::merge_transposed(const VisibilityMask& t) {
     }
 }
 
-std::uint64_t VisibilityMask::count(Box region) const {
-    const Box r = region.intersect(box_);
-    std::uint64_t n = 0;
-    for (int y = r.y0; y < r.y1; ++y) {
-        for_each_run(y, r.x0, r.x1, [&](int a, int b) { n += static_cast<std::uint64_t>(b - a); });
-    }
-    return n;
-}
-
 namespace {
 
 // A slope n / d with d > 0. Numerators and denominators stay below a few times the

@@ -86,9 +86,6 @@ public:
     template <class Fn>
     void for_each_run(int y, int from, int to, Fn&& fn) const;
 
-    // Set pixels of `region` (clipped to the box).
-    std::uint64_t count(Box region) const;
-
     // Sets every pixel (x, y) whose bit (y, x) is set in `transposed`, a mask of the
     // transposed box.
     void merge_transposed(const VisibilityMask& transposed);
