@@ -53,6 +53,7 @@ set(RAYCASTER_FP -ffp-contract=off)
 
 add_library(raycaster STATIC
   src/falloff_steps.cpp
+  src/zeroed_array.cpp
   src/kernel.cpp
   src/light.cpp
   src/image_encode.cpp

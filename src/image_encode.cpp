@@ -24,6 +24,8 @@
 
 #include <libdeflate.h>
 
+#include "raycaster/zeroed_array.hpp"
+
 namespace raycaster::detail {
 namespace {
 
@@ -31,8 +33,40 @@ namespace {
 // its own global level to the hook, and a global would race between threads.
 thread_local int t_png_level = kPngLevel;
 
-// stb_image_write's hook: a zlib stream of `data`, allocated with malloc (stb
-// frees it with free), or null when memory runs out.
+// stb_image_write's allocations (STBIW_MALLOC and friends), from zeroed_array.hpp's
+// blocks: the rows it filters for an 8192 x 8192 PNG are a 200 MB buffer that
+// malloc took 49,000 page faults to fill (issue 13), huge pages a hundred. Each
+// block carries its size in front, since stb frees without one.
+constexpr std::size_t kHeader = 16;  // keeps malloc's alignment
+
+void* stb_malloc(std::size_t size) noexcept {
+    try {
+        auto* base = static_cast<unsigned char*>(allocate_zeroed(size + kHeader));
+        std::memcpy(base, &size, sizeof size);
+        return base + kHeader;
+    } catch (const std::bad_alloc&) {
+        return nullptr;
+    }
+}
+
+void stb_free(void* p) noexcept {
+    if (!p) return;
+    unsigned char* base = static_cast<unsigned char*>(p) - kHeader;
+    std::size_t size = 0;
+    std::memcpy(&size, base, sizeof size);
+    free_zeroed(base, size + kHeader);
+}
+
+// (stb uses it only in its own deflate, which this build replaces.)
+[[maybe_unused]] void* stb_realloc_sized(void* p, std::size_t old_size, std::size_t new_size) noexcept {
+    void* q = stb_malloc(new_size);
+    if (q && p) std::memcpy(q, p, std::min(old_size, new_size));
+    if (q) stb_free(p);
+    return q;
+}
+
+// stb_image_write's hook: a zlib stream of `data`, allocated with stb_malloc (stb
+// frees it with stb_free), or null when memory runs out.
 unsigned char* deflate_for_stb(const unsigned char* data, int size, int* out_size, int /*stb_level*/) {
     struct Free {
         void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
@@ -42,11 +76,11 @@ unsigned char* deflate_for_stb(const unsigned char* data, int size, int* out_siz
     const std::size_t bound = libdeflate_zlib_compress_bound(compressor.get(), static_cast<std::size_t>(size));
     // The bound is about the input's size; only the pages the output reaches are
     // ever touched, so a mostly black render does not fault in the rest.
-    auto* out = static_cast<unsigned char*>(std::malloc(bound));
+    auto* out = static_cast<unsigned char*>(stb_malloc(bound));
     if (!out) return nullptr;
     const std::size_t n = libdeflate_zlib_compress(compressor.get(), data, static_cast<std::size_t>(size), out, bound);
     if (n == 0 || n > static_cast<std::size_t>(INT32_MAX)) {  // cannot happen within the bound
-        std::free(out);
+        stb_free(out);
         return nullptr;
     }
     *out_size = static_cast<int>(n);
@@ -65,6 +99,9 @@ unsigned int crc_for_stb(const unsigned char* data, int size) {
 #define STBI_WRITE_NO_STDIO
 #define STBIW_ZLIB_COMPRESS raycaster::detail::deflate_for_stb
 #define STBIW_CRC32 raycaster::detail::crc_for_stb
+#define STBIW_MALLOC(size) raycaster::detail::stb_malloc(size)
+#define STBIW_REALLOC_SIZED(p, old_size, new_size) raycaster::detail::stb_realloc_sized(p, old_size, new_size)
+#define STBIW_FREE(p) raycaster::detail::stb_free(p)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wconversion"
 #pragma GCC diagnostic ignored "-Wsign-conversion"

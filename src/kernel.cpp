@@ -40,11 +40,11 @@ ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active)
 }
 
 void ObstacleMap::allocate() {
-    flags_.resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
+    flags_ = ZeroedArray<std::uint8_t>(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
     row_words_ = (static_cast<std::size_t>(width_) + 63) / 64;
     column_words_ = (static_cast<std::size_t>(height_) + 63) / 64;
-    row_bits_.assign(row_words_ * static_cast<std::size_t>(height_), 0);
-    column_bits_.assign(column_words_ * static_cast<std::size_t>(width_), 0);
+    row_bits_ = ZeroedArray<std::uint64_t>(row_words_ * static_cast<std::size_t>(height_));
+    column_bits_ = ZeroedArray<std::uint64_t>(column_words_ * static_cast<std::size_t>(width_));
 }
 
 void ObstacleMap::mark_solid(const Image& scene, Box run) {
@@ -110,7 +110,7 @@ void ObstacleMap::build_bits(Box area) {
 
 void ObstacleMap::build_summed_area() {
     const std::size_t w = static_cast<std::size_t>(width_);
-    table_.assign((w + 1) * (static_cast<std::size_t>(height_) + 1), 0);
+    table_ = ZeroedArray<std::uint32_t>((w + 1) * (static_cast<std::size_t>(height_) + 1));
     for (int y = 0; y < height_; ++y) {
         std::uint32_t row = 0;
         const std::uint8_t* f = flags_.data() + static_cast<std::size_t>(y) * w;

@@ -12,6 +12,7 @@
 #include "raycaster/image.hpp"
 #include "raycaster/light.hpp"
 #include "raycaster/render.hpp"
+#include "raycaster/zeroed_array.hpp"
 
 namespace raycaster::detail {
 
@@ -98,7 +99,7 @@ private:
     }
     // The set bits a..b (inclusive) of line `line` of a bit table, in order.
     template <class Fn>
-    static void scan(const std::vector<std::uint64_t>& bits, std::size_t words, int line, int a, int b, Fn& fn) {
+    static void scan(const ZeroedArray<std::uint64_t>& bits, std::size_t words, int line, int a, int b, Fn& fn) {
         if (a > b) return;
         const std::uint64_t* w = bits.data() + static_cast<std::size_t>(line) * words;
         std::size_t k = static_cast<std::size_t>(a) >> 6;
@@ -124,11 +125,12 @@ private:
 
     std::uint64_t count_ = 0;
     static constexpr std::uint8_t kSolid = 1;
-    std::vector<std::uint8_t> flags_;  // kSolid per pixel
+    // Zeroed storage (zeroed_array.hpp): with active boxes only their pages are written.
+    ZeroedArray<std::uint8_t> flags_;  // kSolid per pixel
     std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
-    std::vector<std::uint64_t> row_bits_;     // bit x of row y: (x, y) is solid
-    std::vector<std::uint64_t> column_bits_;  // bit y of column x: (x, y) is solid
-    std::vector<std::uint32_t> table_;  // (width + 1) x (height + 1) prefix sums
+    ZeroedArray<std::uint64_t> row_bits_;     // bit x of row y: (x, y) is solid
+    ZeroedArray<std::uint64_t> column_bits_;  // bit y of column x: (x, y) is solid
+    ZeroedArray<std::uint32_t> table_;  // (width + 1) x (height + 1) prefix sums
 };
 
 // A light with what the kernel derives from it once per render.
@@ -168,6 +170,8 @@ private:
 template <class Cell>
 class Buffer final : public LightBuffer {
 public:
+    // Zeroed cells without a pass over them: pages that no light reaches are never
+    // touched, so the box may be much larger than what is lit (zeroed_array.hpp).
     explicit Buffer(Box box)
         : LightBuffer(box), cells_(static_cast<std::size_t>(std::max<std::int64_t>(box.area(), 0))) {}
 
@@ -175,7 +179,7 @@ public:
     const Cell& at(int x, int y) const { return cells_[offset(x, y)]; }
 
 private:
-    std::vector<Cell> cells_;
+    ZeroedArray<Cell> cells_;
 };
 
 // Work for one light that does not depend on the region being lit (its visibility

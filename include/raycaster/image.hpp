@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "raycaster/color.hpp"
+#include "raycaster/zeroed_array.hpp"
 
 namespace raycaster {
 
@@ -23,22 +26,23 @@ public:
             throw std::invalid_argument("image size " + std::to_string(width) + "x" +
                                         std::to_string(height) + " is negative");
         }
-        // Value-initialised pixels are black, and zeroing them compiles to a memset
-        // where a fill with an arbitrary colour is a loop of 3-byte stores.
-        pixels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-        if (fill != kBlack) std::fill(pixels_.begin(), pixels_.end(), fill);
+        // The storage starts black (zero bytes) without a pass over it: a large
+        // image's pages cost nothing until written (zeroed_array.hpp).
+        pixels_ = detail::ZeroedArray<Color>(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+        if (fill != kBlack) std::fill_n(pixels_.data(), pixels_.size(), fill);
     }
 
-    // Adopts `pixels` (row-major). Throws std::invalid_argument when the pixel
-    // count is not width * height.
-    Image(int width, int height, std::vector<Color> pixels)
-        : width_(width), height_(height), pixels_(std::move(pixels)) {
+    // An image of the given size holding `pixels` (row-major). Throws
+    // std::invalid_argument when the pixel count is not width * height.
+    Image(int width, int height, const std::vector<Color>& pixels) : width_(width), height_(height) {
         if (width < 0 || height < 0 ||
-            pixels_.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
+            pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
             throw std::invalid_argument("image size " + std::to_string(width) + "x" +
                                         std::to_string(height) + " does not match its " +
-                                        std::to_string(pixels_.size()) + " pixels");
+                                        std::to_string(pixels.size()) + " pixels");
         }
+        pixels_ = detail::ZeroedArray<Color>(pixels.size());
+        std::copy(pixels.begin(), pixels.end(), pixels_.data());
     }
 
     int width() const { return width_; }
@@ -50,10 +54,15 @@ public:
     Color at(int x, int y) const { return pixels_[index(x, y)]; }
     Color& at(int x, int y) { return pixels_[index(x, y)]; }
 
-    const std::vector<Color>& pixels() const { return pixels_; }
-    std::vector<Color>& pixels() { return pixels_; }
+    // Every pixel, row-major: pixel (x, y) is pixels()[y * width() + x].
+    std::span<const Color> pixels() const { return pixels_.span(); }
+    std::span<Color> pixels() { return pixels_.span(); }
 
-    friend bool operator==(const Image&, const Image&) = default;
+    friend bool operator==(const Image& a, const Image& b) {
+        static_assert(sizeof(Color) == 3);  // no padding: equal pixels are equal bytes
+        return a.width_ == b.width_ && a.height_ == b.height_ &&
+               (a.pixels_.empty() || std::memcmp(a.pixels_.data(), b.pixels_.data(), a.pixels_.size() * 3) == 0);
+    }
 
 private:
     std::size_t index(int x, int y) const {
@@ -62,7 +71,7 @@ private:
 
     int width_ = 0;
     int height_ = 0;
-    std::vector<Color> pixels_;
+    detail::ZeroedArray<Color> pixels_;
 };
 
 }  // namespace raycaster

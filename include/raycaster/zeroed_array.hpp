@@ -1,0 +1,71 @@
+// ZeroedArray: an owning array of trivially copyable values that starts as all
+// zero bytes, for images, accumulators and obstacle masks.
+//
+// Why not std::vector: value-initialising a vector of 3-byte Colors is a loop of
+// stores over every pixel, and at 8192 x 8192 that loop and the page faults it
+// takes were a third of the whole process (issue 13). A large ZeroedArray comes
+// straight from the kernel's zero pages (mmap), so a page costs something only
+// when it is first written: a render pays for the pixels its lights reach, and the
+// rest of the image stays black without anyone writing it. Blocks of 4 MiB and
+// more ask for transparent huge pages (madvise), so that a buffer that is written
+// whole (a decoded scene, the encoder's rows) takes one fault per 2 MiB instead
+// of one per 4 KiB. Small blocks come from calloc.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstring>
+#include <new>
+#include <span>
+#include <type_traits>
+#include <utility>
+
+namespace raycaster::detail {
+
+// `bytes` zero bytes (never null; throws std::bad_alloc), aligned as malloc's
+// are, and their release (p from allocate_zeroed(bytes), or null).
+void* allocate_zeroed(std::size_t bytes);
+void free_zeroed(void* p, std::size_t bytes) noexcept;
+
+// T must be trivially copyable, and all-zero bytes must be the value a cell starts
+// with (black for Color, nothing accumulated for the kernels' cells).
+template <class T>
+class ZeroedArray {
+    static_assert(std::is_trivially_copyable_v<T>);
+
+public:
+    ZeroedArray() = default;
+    explicit ZeroedArray(std::size_t size)
+        : data_(size == 0 ? nullptr : static_cast<T*>(allocate_zeroed(bytes_for(size)))), size_(size) {}
+    ZeroedArray(const ZeroedArray& other) : ZeroedArray(other.size_) {
+        if (size_ != 0) std::memcpy(data_, other.data_, size_ * sizeof(T));
+    }
+    ZeroedArray(ZeroedArray&& other) noexcept
+        : data_(std::exchange(other.data_, nullptr)), size_(std::exchange(other.size_, 0)) {}
+    ZeroedArray& operator=(ZeroedArray other) noexcept {
+        std::swap(data_, other.data_);
+        std::swap(size_, other.size_);
+        return *this;
+    }
+    ~ZeroedArray() { free_zeroed(data_, size_ * sizeof(T)); }
+
+    std::size_t size() const { return size_; }
+    bool empty() const { return size_ == 0; }
+    T* data() { return data_; }
+    const T* data() const { return data_; }
+    T& operator[](std::size_t i) { return data_[i]; }
+    const T& operator[](std::size_t i) const { return data_[i]; }
+    std::span<T> span() { return {data_, size_}; }
+    std::span<const T> span() const { return {data_, size_}; }
+
+private:
+    static std::size_t bytes_for(std::size_t size) {
+        if (size > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_alloc();
+        return size * sizeof(T);
+    }
+
+    T* data_ = nullptr;
+    std::size_t size_ = 0;
+};
+
+}  // namespace raycaster::detail
