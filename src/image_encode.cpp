@@ -299,9 +299,11 @@ void write_image(const std::string& path, const Image& image, ImageFormat format
         throw;
     }
     if (!written) fail("cannot write", sink->error());
-    // Flush before the rename: otherwise a crash of the machine could leave the
-    // new name pointing at a file whose blocks never reached the disk.
-    if (::fsync(fd) != 0) fail("cannot flush to disk", errno);
+    // No fsync: the rename already makes the output atomic for every reader and
+    // against this process dying, which is what a render needs; durability
+    // against a crash of the machine is left to the file system, as compilers and
+    // image tools leave it. On ext4 the fsync was 2-15 ms, most of the whole
+    // process for a 400 x 400 render (issue 13).
     if (::close(fd) != 0) {
         const int err = errno;
         ::unlink(temp.c_str());

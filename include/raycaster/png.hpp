@@ -78,7 +78,7 @@ inline std::string encode_png(const Image& image) { return encode_image(image, I
 
 // Writes an image atomically, in the format its extension names
 // (format_for_path): into a temporary file beside `path` ("<path>.tmp.XXXXXX",
-// same directory so the rename cannot cross file systems), flushed to disk, then
+// same directory so the rename cannot cross file systems), then
 // renamed over `path`. So `path` holds either its old content or the whole new
 // image, also when the process is killed; only a kill during the write itself
 // (after rendering) can leave the temporary file behind. The encoder writes into

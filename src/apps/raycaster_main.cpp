@@ -209,7 +209,7 @@ private:
 struct EndToEnd {
     double decode_seconds = 0;  // reading and decoding the scene (0 for the embedded one)
     double render_seconds = 0;  // render(), all its phases
-    double write_seconds = 0;   // encoding and writing the output, flushed to disk
+    double write_seconds = 0;   // encoding and writing the output, renamed into place
 };
 
 void print_stats(const RenderStats& s, const EndToEnd& e, std::ostream& out) {
