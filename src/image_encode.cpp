@@ -18,6 +18,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -33,10 +34,12 @@ namespace {
 // its own global level to the hook, and a global would race between threads.
 thread_local int t_png_level = kPngLevel;
 
-// stb_image_write's allocations (STBIW_MALLOC and friends), from zeroed_array.hpp's
-// blocks: the rows it filters for an 8192 x 8192 PNG are a 200 MB buffer that
-// malloc took 49,000 page faults to fill (issue 13), huge pages a hundred. Each
-// block carries its size in front, since stb frees without one.
+// stb_image_write's and libdeflate's allocations (STBIW_MALLOC and friends,
+// libdeflate_set_memory_allocator), from zeroed_array.hpp's blocks: the rows stb
+// filters for an 8192 x 8192 PNG are a 200 MB buffer that malloc took 49,000
+// page faults to fill (issue 13), huge pages a hundred; libdeflate's compressor
+// (660 KB at level 6) took 160 faults of 11 us on every run of the CLI. Each
+// block carries its size in front, since both free without one.
 constexpr std::size_t kHeader = 16;  // keeps malloc's alignment
 
 void* stb_malloc(std::size_t size) noexcept {
@@ -68,6 +71,10 @@ void stb_free(void* p) noexcept {
 // stb_image_write's hook: a zlib stream of `data`, allocated with stb_malloc (stb
 // frees it with stb_free), or null when memory runs out.
 unsigned char* deflate_for_stb(const unsigned char* data, int size, int* out_size, int /*stb_level*/) {
+    // Process-wide in libdeflate 1.14; the pair is an ordinary malloc and free,
+    // so other users of libdeflate in the process are served as well as before.
+    static std::once_flag allocator_set;
+    std::call_once(allocator_set, [] { libdeflate_set_memory_allocator(stb_malloc, stb_free); });
     struct Free {
         void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
     };

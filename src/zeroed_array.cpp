@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <mutex>
 #include <new>
+#include <vector>
 
 namespace raycaster::detail {
 namespace {
@@ -19,6 +22,58 @@ constexpr std::size_t kHuge = std::size_t{2} << 20;  // x86-64's transparent hug
 
 constexpr std::size_t round_up(std::size_t n, std::size_t to) { return (n + to - 1) / to * to; }
 
+// Freed blocks kept for the next allocation of the same length, so that a process
+// that renders again and again (the timing harness, a game baking many maps)
+// reuses pages it has already faulted in: clearing a warm block costs a memset
+// (about 60 us per 2 MiB here), a fresh one a fault per huge page (180 us).
+// Bounded, so that one huge render does not pin its memory for the process's life.
+class BlockCache {
+public:
+    static constexpr std::size_t kLargestKept = std::size_t{32} << 20;
+    static constexpr std::size_t kMostKept = std::size_t{128} << 20;
+
+    // Room for every block the cache may hold, so that keep() never allocates.
+    BlockCache() { blocks_.reserve(kMostKept / kHuge); }
+
+    // A cached block of exactly `length` bytes, or null.
+    void* take(std::size_t length) {
+        const std::lock_guard lock(mutex_);
+        for (std::size_t i = 0; i < blocks_.size(); ++i) {
+            if (blocks_[i].length != length) continue;
+            void* p = blocks_[i].p;
+            blocks_[i] = blocks_.back();
+            blocks_.pop_back();
+            kept_ -= length;
+            return p;
+        }
+        return nullptr;
+    }
+    // True when the cache took the block.
+    bool keep(void* p, std::size_t length) {
+        if (length > kLargestKept) return false;
+        const std::lock_guard lock(mutex_);
+        if (kept_ + length > kMostKept) return false;
+        blocks_.push_back({.p = p, .length = length});
+        kept_ += length;
+        return true;
+    }
+
+private:
+    struct Block {
+        void* p = nullptr;
+        std::size_t length = 0;
+    };
+    std::mutex mutex_;
+    std::vector<Block> blocks_;
+    std::size_t kept_ = 0;
+};
+
+// Never destroyed: blocks freed by static destructors after main may still come back.
+BlockCache& cache() {
+    static BlockCache* c = new BlockCache;
+    return *c;
+}
+
 }  // namespace
 
 void* allocate_zeroed(std::size_t bytes) {
@@ -31,6 +86,10 @@ void* allocate_zeroed(std::size_t bytes) {
     // Map a huge page more than needed and trim both ends, so that the block
     // starts on a huge-page boundary and is whole huge pages.
     const std::size_t length = round_up(bytes, kHuge), mapped = length + kHuge;
+    if (void* p = cache().take(length)) {
+        std::memset(p, 0, bytes);  // only what this owner may read; the rest is cleared when handed out
+        return p;
+    }
     void* raw = ::mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (raw == MAP_FAILED) throw std::bad_alloc();
     const auto base = reinterpret_cast<std::uintptr_t>(raw);
@@ -48,7 +107,8 @@ void free_zeroed(void* p, std::size_t bytes) noexcept {
         std::free(p);
         return;
     }
-    ::munmap(p, round_up(bytes, kHuge));
+    const std::size_t length = round_up(bytes, kHuge);
+    if (!cache().keep(p, length)) ::munmap(p, length);
 }
 
 }  // namespace raycaster::detail

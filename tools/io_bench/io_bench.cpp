@@ -2,6 +2,7 @@
 // tools/io_benchmark. Not part of the library or its tests.
 //
 //   io_bench tile IN.png OUT.png W H      IN repeated to W x H, written by libstb (stb's defaults)
+//   io_bench embed IN.png OUT.png W H     IN at the top-left of a W x H white (open) scene, likewise
 //   io_bench decode [--reps N] FILE...    decode time per decoder: CSV on stdout
 //   io_bench encode [--reps N] [--max-level L] FILE...
 //                                         encode time and size per encoder and level (libdeflate's
@@ -87,6 +88,22 @@ int tile(const std::string& in, const std::string& out, int w, int h) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const Color c = src.at(x % src.width(), y % src.height());
+            unsigned char* p = &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x) * 3];
+            p[0] = c.r, p[1] = c.g, p[2] = c.b;
+        }
+    std::string png;
+    if (!io_bench::stb_default_png(rgb.data(), w, h, png)) throw std::runtime_error("libstb failed to encode");
+    std::ofstream(out, std::ios::binary) << png;
+    return 0;
+}
+
+int embed(const std::string& in, const std::string& out, int w, int h) {
+    const Image src = read_png(in, std::int64_t{1} << 40);
+    if (src.width() > w || src.height() > h) throw std::runtime_error(in + " does not fit in the new size");
+    std::vector<unsigned char> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 255);
+    for (int y = 0; y < src.height(); ++y)
+        for (int x = 0; x < src.width(); ++x) {
+            const Color c = src.at(x, y);
             unsigned char* p = &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x) * 3];
             p[0] = c.r, p[1] = c.g, p[2] = c.b;
         }
@@ -230,6 +247,7 @@ int main(int argc, char** argv) {
     try {
         std::vector<std::string> args(argv + 1, argv + argc);
         if (args.size() == 5 && args[0] == "tile") return tile(args[1], args[2], std::stoi(args[3]), std::stoi(args[4]));
+        if (args.size() == 5 && args[0] == "embed") return embed(args[1], args[2], std::stoi(args[3]), std::stoi(args[4]));
         if (args.size() >= 2 && (args[0] == "decode" || args[0] == "encode")) {
             int reps = 5, max_level = 12;
             std::vector<std::string> files;
@@ -244,7 +262,7 @@ int main(int argc, char** argv) {
             }
             return args[0] == "decode" ? decode(reps, files) : encode(reps, max_level, files);
         }
-        std::cerr << "usage: io_bench tile IN.png OUT.png W H | decode [--reps N] FILE... | "
+        std::cerr << "usage: io_bench tile|embed IN.png OUT.png W H | decode [--reps N] FILE... | "
                      "encode [--reps N] [--max-level L] FILE...\n";
         return 2;
     } catch (const std::exception& e) {
