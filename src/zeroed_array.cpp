@@ -17,7 +17,7 @@ namespace {
 // per 4 KiB): a first write to a 4 KiB page costs 11 us, a whole huge page 180 us,
 // so a huge page is cheaper as soon as 16 of its 512 small pages would be
 // touched. Blocks from kHugeFrom up are therefore whole huge pages; below, calloc.
-constexpr std::size_t kHugeFrom = std::size_t{256} << 10;
+constexpr std::size_t kHugeFrom = std::size_t{64} << 10;
 constexpr std::size_t kHuge = std::size_t{2} << 20;  // x86-64's transparent huge page
 
 constexpr std::size_t round_up(std::size_t n, std::size_t to) { return (n + to - 1) / to * to; }
