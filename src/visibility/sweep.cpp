@@ -11,7 +11,7 @@ namespace raycaster::detail {
 VisibilityMask::VisibilityMask(Box box) : box_(box.empty() ? Box{} : box) {
     if (box_.empty()) return;
     row_bits_ = (static_cast<std::size_t>(box_.x1 - box_.x0) + 63) / 64 * 64;
-    words_.assign(row_bits_ / 64 * static_cast<std::size_t>(box_.y1 - box_.y0), 0);
+    words_ = ZeroedArray<std::uint64_t>(row_bits_ / 64 * static_cast<std::size_t>(box_.y1 - box_.y0));
 }
 
 void VisibilityMask::set_run(int y, int x0, int x1) {

@@ -97,7 +97,7 @@ private:
 
     Box box_;
     std::size_t row_bits_ = 0;  // bits per row, a multiple of 64
-    std::vector<std::uint64_t> words_;
+    ZeroedArray<std::uint64_t> words_;  // zeroed_array.hpp: warm blocks reused across lights and threads
 };
 
 // The pixels of `targets` (clipped to the image) within squared distance max_d2
