@@ -98,6 +98,26 @@ TEST(DecodePng, Rgba8IgnoresAlpha) {
     EXPECT_EQ(img.at(2, 0), (Color{70, 80, 90}));
 }
 
+TEST(DecodePng, Rgba8RowsDecodedOneAtATime) {
+    // 8-bit RGBA takes its own path (rows as RGBA, alpha dropped): every pixel of
+    // several rows, (x, y) = (x, y, x + 10 y) with alpha 255 - x, lands in place.
+    std::vector<std::uint16_t> samples;
+    for (int y = 0; y < 5; ++y) {
+        for (int x = 0; x < 7; ++x) {
+            samples.insert(samples.end(), {static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
+                                           static_cast<std::uint16_t>(x + 10 * y), static_cast<std::uint16_t>(255 - x)});
+        }
+    }
+    const Image img = decode(make_png(7, 5, 8, PngColor::rgba, samples));
+    for (int y = 0; y < 5; ++y) {
+        for (int x = 0; x < 7; ++x) {
+            ASSERT_EQ(img.at(x, y), (Color{static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(y),
+                                           static_cast<std::uint8_t>(x + 10 * y)}))
+                << "(" << x << ", " << y << ")";
+        }
+    }
+}
+
 TEST(DecodePng, Rgb16KeepsTheHighByte) {
     // 0x12AB -> 0x12 = 18, 0xFFFF -> 255, 0x00FF -> 0, 0x8000 -> 128,
     // 0x7FFF -> 127, 0x0100 -> 1.
@@ -309,6 +329,13 @@ TEST(DecodePngCorrupt, BadZlibDataAndBadHeaderFields) {
     // A zlib stream holding 4 bytes, where 2 rows of 2 RGB pixels need 2 * (1 + 6) = 14.
     EXPECT_EQ(invalid_argument_message([&] {
         decode(testing::kPngSignature + ihdr + testing::png_chunk("IDAT", testing::zlib_stored("\0abc")) +
+               testing::png_chunk("IEND", ""));
+    }),
+              decoder_message("cannot decode PNG", "IDAT stream too short"));
+    // The same on the 8-bit RGBA path: 2 rows of 2 RGBA pixels need 2 * (1 + 8) = 18.
+    const std::string rgba = testing::png_chunk("IHDR", testing::ihdr_data(2, 2, 8, PngColor::rgba));
+    EXPECT_EQ(invalid_argument_message([&] {
+        decode(testing::kPngSignature + rgba + testing::png_chunk("IDAT", testing::zlib_stored("\0abc")) +
                testing::png_chunk("IEND", ""));
     }),
               decoder_message("cannot decode PNG", "IDAT stream too short"));
