@@ -26,11 +26,13 @@ constexpr std::size_t round_up(std::size_t n, std::size_t to) { return (n + to -
 // that renders again and again (the timing harness, a game baking many maps)
 // reuses pages it has already faulted in: clearing a warm block costs a memset
 // (about 60 us per 2 MiB here), a fresh one a fault per huge page (180 us).
-// Bounded, so that one huge render does not pin its memory for the process's life.
+// Bounded, and small, because kept blocks stay resident: with 32 MiB blocks kept, a
+// 4096 x 4096 render on the column engine peaked 50 MB higher (its two 25 MB
+// buffers stayed mapped while the caller copied the image).
 class BlockCache {
 public:
-    static constexpr std::size_t kLargestKept = std::size_t{32} << 20;
-    static constexpr std::size_t kMostKept = std::size_t{128} << 20;
+    static constexpr std::size_t kLargestKept = std::size_t{8} << 20;
+    static constexpr std::size_t kMostKept = std::size_t{32} << 20;
 
     // Room for every block the cache may hold, so that keep() never allocates.
     BlockCache() { blocks_.reserve(kMostKept / kHuge); }
