@@ -44,7 +44,7 @@ constexpr std::size_t kHeader = 16;  // keeps malloc's alignment
 
 void* stb_malloc(std::size_t size) noexcept {
     try {
-        auto* base = static_cast<unsigned char*>(allocate_zeroed(size + kHeader));
+        auto* base = static_cast<unsigned char*>(allocate_uninitialized(size + kHeader));
         std::memcpy(base, &size, sizeof size);
         return base + kHeader;
     } catch (const std::bad_alloc&) {

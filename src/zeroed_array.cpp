@@ -78,9 +78,11 @@ BlockCache& cache() {
 
 }  // namespace
 
-void* allocate_zeroed(std::size_t bytes) {
+namespace {
+
+void* allocate(std::size_t bytes, bool clear) {
     if (bytes < kHugeFrom) {
-        void* p = std::calloc(1, std::max<std::size_t>(bytes, 1));
+        void* p = clear ? std::calloc(1, std::max<std::size_t>(bytes, 1)) : std::malloc(std::max<std::size_t>(bytes, 1));
         if (!p) throw std::bad_alloc();
         return p;
     }
@@ -89,7 +91,7 @@ void* allocate_zeroed(std::size_t bytes) {
     // starts on a huge-page boundary and is whole huge pages.
     const std::size_t length = round_up(bytes, kHuge), mapped = length + kHuge;
     if (void* p = cache().take(length)) {
-        std::memset(p, 0, bytes);  // only what this owner may read; the rest is cleared when handed out
+        if (clear) std::memset(p, 0, bytes);  // only what this owner may read; the rest is cleared when handed out
         return p;
     }
     void* raw = ::mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
@@ -102,6 +104,11 @@ void* allocate_zeroed(std::size_t bytes) {
     ::madvise(p, length, MADV_HUGEPAGE);  // advice only: without THP the block is plain pages
     return p;
 }
+
+}  // namespace
+
+void* allocate_zeroed(std::size_t bytes) { return allocate(bytes, true); }
+void* allocate_uninitialized(std::size_t bytes) { return allocate(bytes, false); }
 
 void free_zeroed(void* p, std::size_t bytes) noexcept {
     if (!p) return;

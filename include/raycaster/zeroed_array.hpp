@@ -27,6 +27,9 @@ namespace raycaster::detail {
 // are, and their release (p from allocate_zeroed(bytes), or null).
 void* allocate_zeroed(std::size_t bytes);
 void free_zeroed(void* p, std::size_t bytes) noexcept;
+// The same blocks for callers that write before they read (the PNG encoder's
+// buffers): a reused block is not cleared. Freed with free_zeroed.
+void* allocate_uninitialized(std::size_t bytes);
 
 // T must be trivially copyable, and all-zero bytes must be the value a cell starts
 // with (black for Color, nothing accumulated for the kernels' cells).
