@@ -65,7 +65,8 @@ add_library(raycaster STATIC
   src/kernel_modes.cpp
   src/quality.cpp
   src/visibility/exact.cpp
-  src/visibility/sweep.cpp)
+  src/visibility/sweep.cpp
+  src/visibility/coverage.cpp)
 add_library(raycaster::raycaster ALIAS raycaster)
 # raycaster/version.hpp: the project version, for --version and for users.
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/raycaster/version.hpp @ONLY)

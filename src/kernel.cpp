@@ -378,6 +378,9 @@ void add_counts(RenderStats& a, const RenderStats& b) {
     a.sweep_windows += b.sweep_windows;
     a.sweep_runs += b.sweep_runs;
     a.sweep_cells += b.sweep_cells;
+    a.coverage_full += b.coverage_full;
+    a.coverage_empty += b.coverage_empty;
+    a.coverage_partial += b.coverage_partial;
 }
 
 }  // namespace raycaster::detail

@@ -10,6 +10,7 @@
 #include "format.hpp"
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
+#include "visibility/coverage.hpp"
 #include "visibility/exact.hpp"
 #include "visibility/sweep.hpp"
 
@@ -148,6 +149,7 @@ struct ModesSetup final : LightSetup {
     LightPlan plan;
     std::optional<SamplePattern> pattern;  // sampled lights only
     std::optional<VisibilityMask> lit;    // course or exact visibility over the whole reach, with pruning
+    std::optional<CoverageMap> coverage;  // analytic coverage over the whole reach (a scene with obstacles)
 };
 
 SweepModel sweep_model(Visibility v) { return v == Visibility::exact ? SweepModel::exact : SweepModel::course; }
@@ -188,6 +190,26 @@ void validate_modes(const RenderOptions& options, const std::vector<Light>& ligh
                                     std::string(visibility_name(options.visibility)) +
                                     "'): every sample is decided by the exact rule");
     }
+    if (options.coverage == Coverage::analytic) {
+        const auto refuse = [](const std::string& what) {
+            throw std::invalid_argument("coverage 'analytic' " + what);
+        };
+        if (options.visibility != Visibility::exact) {
+            refuse("needs visibility 'exact', got '" + std::string(visibility_name(options.visibility)) + "'");
+        }
+        if (options.shading != Shading::precise) {
+            refuse("needs shading 'precise', got '" + std::string(shading_name(options.shading)) + "'");
+        }
+        if (options.samples != 1) {
+            refuse("replaces sampling: samples must be 1, got " + std::to_string(options.samples));
+        }
+        for (std::size_t i = 0; i < lights.size(); ++i) {
+            if (lights[i].radius != 0) {
+                refuse("covers point lights only: light " + std::to_string(i) + " has radius " +
+                       format_double(lights[i].radius) + " (sample area lights with --samples instead)");
+            }
+        }
+    }
     for (std::size_t i = 0; i < lights.size(); ++i) {
         const double r = lights[i].radius;
         if (!(std::isfinite(r) && r >= 0 && r <= kMaxLightRadius)) {
@@ -208,7 +230,9 @@ LightPlan ModesKernel::light_plan(const PreparedLight& prepared) const {
     // visibility treats every light as a point at its pixel's centre.
     p.sampled = options_.visibility == Visibility::exact && (options_.samples > 1 || light.radius > 0);
     if (!options_.prune) {
-        p.max_d2 = std::numeric_limits<std::int64_t>::max();
+        // Analytic coverage sweeps the whole image (it has no per-pair reference path).
+        p.max_d2 = options_.coverage == Coverage::analytic ? far_d2(light.position, image)
+                                                           : std::numeric_limits<std::int64_t>::max();
         p.reach = image;
         return p;
     }
@@ -260,6 +284,13 @@ std::unique_ptr<const LightSetup> ModesKernel::plan(const PreparedLight& light, 
     if (setup->plan.max_d2 < 0) return setup;
     if (setup->plan.sampled) {
         setup->pattern.emplace(make_pattern(options_.samples, light.light.radius));
+    } else if (options_.coverage == Coverage::analytic) {
+        if (obstacles_.any()) {
+            SweepCounts counts;
+            setup->coverage.emplace(
+                sweep_coverage(obstacles_, light.light.position, setup->plan.reach, setup->plan.max_d2, counts));
+            add_sweep_counts(stats, counts);
+        }
     } else if (options_.prune && obstacles_.any()) {
         SweepCounts counts;
         setup->lit.emplace(sweep_visibility(obstacles_, light.light.position, setup->plan.reach, setup->plan.max_d2,
@@ -298,7 +329,12 @@ void ModesKernel::light_cell(const PreparedLight& light, const LightSetup* setup
     }
     // One centre-to-centre pair per pixel; a scene without obstacles runs no visibility code.
     if (!obstacles_.any()) {
+        const std::uint64_t lit = stats.lit, shadowed = stats.shadowed;
         light_point(light, p, Unblocked(obstacles_, from, box, options_.prune), box, acc, stats);
+        if (options_.coverage == Coverage::analytic) {  // every pixel wholly lit: f = 1
+            stats.coverage_full += stats.lit - lit;
+            stats.coverage_empty += stats.shadowed - shadowed;
+        }
         return;
     }
     const auto add = [&light, from](Cell* cells, int y, int a, int b) {
@@ -309,6 +345,37 @@ void ModesKernel::light_cell(const PreparedLight& light, const LightSetup* setup
             add_light(cells[x - a], light.light.color, std::exp(-d2 / light.light.strength));
         }
     };
+    if (options_.coverage == Coverage::analytic) {
+        std::optional<CoverageMap> own;
+        const CoverageMap* map = shared && shared->coverage ? &*shared->coverage : nullptr;
+        if (!map) {  // only this region's pixels
+            SweepCounts counts;
+            own.emplace(sweep_coverage(obstacles_, from, box, p.max_d2, counts));
+            add_sweep_counts(stats, counts);
+            map = &*own;
+        }
+        // Wholly lit pixels as exact visibility lights them, then the partial ones:
+        // the contribution at the centre times f.
+        const std::uint64_t lit = stats.lit, shadowed = stats.shadowed;
+        accumulate_runs(map->full, box, from, p.max_d2, acc, stats, add);
+        std::uint64_t partial = 0;
+        for (int y = box.y0; y < box.y1; ++y) {
+            const std::int64_t dy = y - from.y;
+            map->for_each_partial(y, box.x0, box.x1, [&](int x, double f) {
+                ++partial;
+                const std::int64_t dx = x - from.x;
+                const auto d2 = static_cast<double>(dx * dx + dy * dy);
+                add_light(acc.at(x, y), light.light.color, std::exp(-d2 / light.light.strength) * f);
+            });
+        }
+        // accumulate_runs counted the partial pixels (within reach, not wholly lit) as shadowed.
+        stats.coverage_full += stats.lit - lit;
+        stats.lit += partial;
+        stats.shadowed -= partial;
+        stats.coverage_partial += partial;
+        stats.coverage_empty += stats.shadowed - shadowed;
+        return;
+    }
     if (!options_.prune) {
         light_point(light, p, EveryPair(obstacles_, from, options_.visibility), box, acc, stats);
     } else if (shared && shared->lit) {

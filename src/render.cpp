@@ -33,6 +33,20 @@ Shading parse_shading(std::string_view name) {
     throw std::invalid_argument("unknown shading '" + std::string(name) + "' (expected course or precise)");
 }
 
+Coverage parse_coverage(std::string_view name) {
+    if (name == "samples") return Coverage::samples;
+    if (name == "analytic") return Coverage::analytic;
+    throw std::invalid_argument("unknown coverage '" + std::string(name) + "' (expected samples or analytic)");
+}
+
+std::string_view coverage_name(Coverage c) {
+    switch (c) {
+        case Coverage::samples: return "samples";
+        case Coverage::analytic: return "analytic";
+    }
+    return "unknown";
+}
+
 std::string_view visibility_name(Visibility v) {
     switch (v) {
         case Visibility::course: return "course";
@@ -84,6 +98,7 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     // samples, area lights): the modes kernel.
     const bool points = std::none_of(lights.begin(), lights.end(), [](const Light& l) { return l.radius > 0; });
     const bool eight_bit = options.shading == Shading::course && options.samples == 1 &&
+                           options.coverage == Coverage::samples &&
                            (options.visibility == Visibility::course ||
                             (options.visibility == Visibility::exact && points));
 

@@ -35,10 +35,20 @@ enum class Shading {
     precise,  // summed unrounded (fixed point), rounded once at the end
 };
 
+// How much of a pixel a light reaches (issue 14).
+enum class Coverage {
+    samples,   // N x N points per pixel (RenderOptions::samples; 1: the centre alone), the default
+    analytic,  // the exact fraction of the pixel's square that sees the light's centre, times the
+               // contribution at the pixel's centre (docs/accuracy.md; visibility/coverage.hpp
+               // states the error bound: below 1e-14 of the fraction)
+};
+
 Visibility parse_visibility(std::string_view name);  // throws std::invalid_argument
 Shading parse_shading(std::string_view name);        // throws std::invalid_argument
+Coverage parse_coverage(std::string_view name);      // "samples" or "analytic"; throws std::invalid_argument
 std::string_view visibility_name(Visibility v);
 std::string_view shading_name(Shading s);
+std::string_view coverage_name(Coverage c);
 
 // The columns engine's default: one contiguous block per thread (the assignment's).
 // Measured against chunks of 8, 16 and 64 columns handed to whichever thread is
@@ -70,6 +80,11 @@ struct RenderOptions {
     Visibility visibility = Visibility::course;  // which visibility rule decides shadows
     Shading shading = Shading::course;           // how contributions are summed
     int samples = 1;  // N: N x N stratified points per receiving pixel (exact visibility); >= 1
+    // analytic: each open pixel receives, from each point light, the contribution at
+    // its centre times the exact fraction of its square that sees the light's centre.
+    // Needs exact visibility, precise shading, samples == 1 and point lights (radius
+    // 0): validate() refuses anything else, naming the field and its value.
+    Coverage coverage = Coverage::samples;
     // Called with the fraction of the work done (0 < fraction <= 1, never
     // decreasing), once per light, band or column piece finished, never per
     // pixel; from the engine's threads, one call at a time; empty: no calls.
@@ -78,7 +93,8 @@ struct RenderOptions {
 
     // True when these options ask for nothing but the course model.
     bool course_model() const {
-        return visibility == Visibility::course && shading == Shading::course && samples == 1;
+        return visibility == Visibility::course && shading == Shading::course && samples == 1 &&
+               coverage == Coverage::samples;
     }
 };
 
@@ -102,6 +118,11 @@ struct RenderStats {
     std::uint64_t sweep_windows = 0;     // lit windows visited, summed over the steps
     std::uint64_t sweep_runs = 0;        // lit runs emitted
     std::uint64_t sweep_cells = 0;       // solid cells that cut a window
+    // Analytic coverage (Coverage::analytic), pairs within the light's reach; full and
+    // empty are decided by the integer sweep, partial pixels get their area in double.
+    std::uint64_t coverage_full = 0;     // open or solid pixels wholly lit (f = 1), as the sweep's lit
+    std::uint64_t coverage_empty = 0;    // pixels wholly shadowed (f = 0)
+    std::uint64_t coverage_partial = 0;  // open pixels a shadow edge crosses (0 < f < 1), area computed
     int threads = 0;                     // threads the engine started (0 for sequential)
     int column_pieces = 0;               // columns engine: the pieces its threads lit, one block per
                                          // thread or chunks of column_chunk columns (0 for the others)
@@ -117,7 +138,9 @@ struct RenderStats {
 // empty; every light lies inside it with a finite strength > 0 (validate_lights);
 // options.max_threads >= 1, column_chunk >= 0, samples >= 1; and, for the
 // accuracy modes (options not course_model()), samples at most 64 and > 1 only
-// with exact visibility, every light's radius finite and in [0, kMaxLightRadius].
+// with exact visibility, every light's radius finite and in [0, kMaxLightRadius];
+// analytic coverage only with exact visibility, precise shading, samples 1 and
+// point lights.
 // Throws std::invalid_argument naming the field and the value.
 void validate(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options);
 

@@ -233,7 +233,10 @@ void print_stats(const RenderStats& s, const EndToEnd& e, std::ostream& out) {
         << "sweep steps        " << s.sweep_steps << "\n"
         << "  windows          " << s.sweep_windows << "\n"
         << "  runs             " << s.sweep_runs << "\n"
-        << "  cells            " << s.sweep_cells << "\n";
+        << "  cells            " << s.sweep_cells << "\n"
+        << "coverage full      " << s.coverage_full << "\n"
+        << "  empty            " << s.coverage_empty << "\n"
+        << "  partial          " << s.coverage_partial << "\n";
 }
 
 int run(int argc, char** argv) {
@@ -282,10 +285,10 @@ int run(int argc, char** argv) {
         ->excludes(progress_flag);
     app.add_flag("--no-prune", no_prune, "Walk every (pixel, light) pair: the slow reference path");
     // Accuracy modes (issue 4): --quality sets all three, explicit flags override it.
-    std::string quality_text, visibility_text, shading_text;
+    std::string quality_text, visibility_text, shading_text, coverage_text;
     int samples = 1;
-    app.add_option("--quality", quality_text, "Preset: course, exact, fine or ultra")
-        ->check(CLI::IsMember({"course", "exact", "fine", "ultra"}));
+    app.add_option("--quality", quality_text, "Preset: course, exact, analytic, fine or ultra")
+        ->check(CLI::IsMember({"course", "exact", "analytic", "fine", "ultra"}));
     app.add_option("--visibility", visibility_text, "course (default) or exact")
         ->check(CLI::IsMember({"course", "exact"}));
     app.add_option("--shading", shading_text, "course (default) or precise")
@@ -294,6 +297,10 @@ int run(int argc, char** argv) {
     // range is validate()'s.
     app.add_option("--samples", samples, "N: N x N samples per pixel (needs --visibility exact)")
         ->transform(apps::integer_in(0, std::numeric_limits<int>::max()).description(""));
+    app.add_option("--coverage", coverage_text,
+                   "samples (default) or analytic: the exact area of each pixel lit (implies --visibility exact "
+                   "--shading precise; point lights only)")
+        ->check(CLI::IsMember({"samples", "analytic"}));
 
     long threads = 1;
     std::int64_t max_pixels = kDefaultMaxPixels;
@@ -359,7 +366,27 @@ int run(int argc, char** argv) {
     if (!visibility_text.empty()) options.visibility = parse_visibility(visibility_text);
     if (!shading_text.empty()) options.shading = parse_shading(shading_text);
     if (app.count("--samples") > 0) options.samples = samples;
+    if (!coverage_text.empty()) options.coverage = parse_coverage(coverage_text);
     try {
+        if (options.coverage == Coverage::analytic) {
+            // Analytic coverage implies exact visibility and precise shading; a flag
+            // that says otherwise is refused rather than silently overridden.
+            const std::string by = coverage_text.empty() ? "--quality analytic" : "--coverage analytic";
+            const auto refuse = [&by](const std::string& flag) {
+                throw std::invalid_argument(by + " contradicts " + flag +
+                                            " (it needs exact visibility, precise shading and one sample)");
+            };
+            if (visibility_text == "course") refuse("--visibility course");
+            if (shading_text == "course") refuse("--shading course");
+            if (app.count("--samples") > 0 && samples != 1) refuse("--samples " + std::to_string(samples));
+            if (!coverage_text.empty() && !quality_text.empty() && quality_text != "exact" &&
+                quality_text != "analytic") {
+                refuse("--quality " + quality_text);
+            }
+            options.visibility = Visibility::exact;
+            options.shading = Shading::precise;
+            options.samples = 1;
+        }
         validate(scene, lights, options);  // the library's own check, before the output is touched
     } catch (const std::invalid_argument& e) {
         std::cerr << "raycaster: error: " << e.what() << "\n";

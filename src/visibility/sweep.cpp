@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "visibility/coverage.hpp"
+
 #include "bits.hpp"
 #include "raycaster/walk.hpp"
 
@@ -62,6 +64,7 @@ struct Slope {
 };
 bool operator<(Slope a, Slope b) { return a.n * b.d < b.n * a.d; }
 bool operator<=(Slope a, Slope b) { return a.n * b.d <= b.n * a.d; }
+bool same(Slope a, Slope b) { return a.n * b.d == b.n * a.d; }
 
 // The closed range of lit slopes [lo, hi]; lo == hi is a ray between two cells that
 // touch at a corner.
@@ -72,6 +75,42 @@ struct Window {
 
 std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b; }            // a >= 0, b > 0
 std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return (a + b - 1) / b; }   // a >= 0, b > 0
+std::int64_t floor_div_signed(std::int64_t a, std::int64_t b) {                       // b > 0
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+// Analytic coverage (coverage.hpp): pixel j of step i spans the slopes
+// [(2j - 1) / (2i + 1), (2j + 1) / (2i - 1)], and its part in an octant is that
+// range clipped to [0, 1]. For a window [lo, hi] (0 <= lo < hi <= 1):
+//   the first pixel whose part meets (lo, hi):  (2j + 1) / (2i - 1) > lo;
+std::int64_t first_touch(const Window& w, std::int64_t i) {
+    return floor_div_signed(w.lo.n * (2 * i - 1) - w.lo.d, 2 * w.lo.d) + 1;
+}
+//   the last one:                               (2j - 1) / (2i + 1) < hi;
+std::int64_t last_touch(const Window& w, std::int64_t i) {
+    return ceil_div(w.hi.n * (2 * i + 1) + w.hi.d, 2 * w.hi.d) - 1;
+}
+//   the first whose whole part lies in [lo, hi]: max((2j - 1) / (2i + 1), 0) >= lo;
+std::int64_t full_from(const Window& w, std::int64_t i) {
+    return w.lo.n == 0 ? 0 : ceil_div(w.lo.n * (2 * i + 1) + w.lo.d, 2 * w.lo.d);
+}
+//   the last one:                               min((2j + 1) / (2i - 1), 1) <= hi.
+std::int64_t full_to(const Window& w, std::int64_t i) {
+    return w.hi.n >= w.hi.d ? i : floor_div_signed(w.hi.n * (2 * i - 1) - w.hi.d, 2 * w.hi.d);
+}
+
+// What the octants of one coverage sweep hand back besides the fully lit runs.
+struct CoverageSink {
+    // A pixel on an octant's boundary (j = 0 or j = i): each of the two octants
+    // that share it gives its half.
+    struct Half {
+        int x = 0, y = 0;
+        double f = 0;        // the lit area of this half
+        bool whole = false;  // this half is wholly lit (f = 1/2)
+    };
+    std::vector<PartialPixel> interior;  // partial pixels inside an octant
+    std::vector<Half> halves;
+};
 
 // One octant: local (i, j) is the pixel at major distance i and minor distance j.
 struct Octant {
@@ -98,9 +137,9 @@ class OctantSweep {
 public:
     OctantSweep(const ObstacleMap& obstacles, PixelLocation light, const Octant& octant, SweepModel model,
                 std::int64_t max_d2, Box targets, VisibilityMask& rows, VisibilityMask& columns,
-                SweepCounts& counts)
+                SweepCounts& counts, CoverageSink* coverage = nullptr)
         : obstacles_(obstacles), light_(light), o_(octant), model_(model), max_d2_(max_d2), rows_(rows), columns_(columns),
-          counts_(counts) {
+          counts_(counts), cov_(coverage) {
         // The targets' extent in local coordinates: i in [i_lo, i_hi], j in [j_lo, j_hi].
         const auto range = [](int lo, int hi, int at, int s, std::int64_t& a, std::int64_t& b) {
             // scene coordinates [lo, hi) seen from `at` in direction s
@@ -114,7 +153,8 @@ public:
             range(targets.x0, targets.x1, light.x, o_.sx, i_lo_, i_hi_);
             range(targets.y0, targets.y1, light.y, o_.sy, j_lo_, j_hi_);
         }
-        j_lo_ = std::max(j_lo_, std::int64_t{o_.owns_axis ? 0 : 1});
+        // Coverage: both octants beside an axis or a diagonal give their half of its pixels.
+        j_lo_ = std::max(j_lo_, std::int64_t{o_.owns_axis || cov_ ? 0 : 1});
         if (model_ == SweepModel::course) axis_open_ = o_.owns_axis;
     }
 
@@ -136,6 +176,12 @@ public:
             if (axis_open_ && emit && j_lo_ == 0 && j_cap >= 0) emit_run(i, 0, 0);
             std::size_t kept = 0;
             for (const Window& w : windows_) {
+                if (cov_) {  // kept while some pixel within the cap can still meet it
+                    if (first_touch(w, i) > j_cap) continue;
+                    windows_[kept++] = w;
+                    ++counts_.windows;
+                    continue;
+                }
                 const std::int64_t a = ceil_div(w.lo.n * i, w.lo.d);
                 if (a > j_cap) continue;  // beyond the targets or the reach, now and for every later step
                 windows_[kept++] = w;
@@ -143,6 +189,7 @@ public:
                 if (emit) emit_window(i, w, a, floor_div(w.hi.n * i, w.hi.d), j_cap);
             }
             windows_.resize(kept);
+            if (cov_ && emit) cover_step(i, j_cap);
             if (emit && model_ == SweepModel::course && i > kDriftFree) walk_uncertain(i, j_cap);
         }
     }
@@ -204,6 +251,83 @@ private:
         }
         if (on_hi && j1 == b && b >= j0 && drift(b) == Drift::unsure) walk(i, b), --j1;
         if (j0 <= j1) emit_run(i, j0, j1);
+    }
+
+    // Coverage of step i (coverage.hpp): the pixels each window holds wholly become
+    // runs, unless the solid cell below cuts them; the pixels a window end or such a
+    // cell cuts get their area.
+    void cover_step(std::int64_t i, std::int64_t j_cap) {
+        boundary_.clear();
+        for (const Window& w : windows_) {
+            if (!(w.lo < w.hi)) continue;  // a zero-width window (between corners) lights no area
+            const std::int64_t t0 = std::max(first_touch(w, i), j_lo_), t1 = std::min(last_touch(w, i), j_cap);
+            if (t0 > t1) continue;
+            const std::int64_t f0 = std::max(full_from(w, i), t0), f1 = std::min(full_to(w, i), t1);
+            if (f0 > f1) {
+                for (std::int64_t j = t0; j <= t1; ++j) boundary_.push_back(j);
+                continue;
+            }
+            for (std::int64_t j = t0; j < f0; ++j) boundary_.push_back(j);
+            for (std::int64_t j = f1 + 1; j <= t1; ++j) boundary_.push_back(j);
+            std::int64_t run = f0;
+            if (f1 >= 1) {
+                solid_cells(i, std::max<std::int64_t>(f0 - 1, 0), f1 - 1);
+                for (const std::int64_t k : solids_) {
+                    const std::int64_t j = k + 1;  // rule (b): rays into pixel j's bottom cross cell k
+                    if (j < std::max<std::int64_t>(f0, 1) || j > f1) continue;
+                    cover_full(i, run, j - 1);
+                    boundary_.push_back(j);
+                    run = j + 1;
+                }
+            }
+            cover_full(i, run, f1);
+        }
+        std::sort(boundary_.begin(), boundary_.end());
+        boundary_.erase(std::unique(boundary_.begin(), boundary_.end()), boundary_.end());
+        for (const std::int64_t j : boundary_) cover_pixel(i, j);
+    }
+
+    // Pixels j0..j1 of step i whose part this octant lights wholly.
+    void cover_full(std::int64_t i, std::int64_t j0, std::int64_t j1) {
+        if (j0 > j1) return;
+        if (j0 == 0) cover_half(i, 0, 0.5, true), ++j0;
+        if (j1 == i && j0 <= j1) cover_half(i, i, 0.5, true), --j1;
+        if (j0 <= j1) emit_run(i, j0, j1);
+    }
+
+    void cover_half(std::int64_t i, std::int64_t j, double f, bool whole) {
+        if (solid(i, j)) return;  // the partial list holds open pixels only
+        cov_->halves.push_back({.x = o_.x(light_, i, j), .y = o_.y(light_, i, j), .f = f, .whole = whole});
+    }
+
+    // The lit area of pixel j's part at step i: rules (a) and (b) of coverage.hpp.
+    void cover_pixel(std::int64_t i, std::int64_t j) {
+        if (solid(i, j)) return;  // it shades to black whatever it receives
+        const Slope part_lo = j == 0 ? Slope{0, 1} : Slope{2 * j - 1, 2 * i + 1};
+        const Slope part_hi = j == i ? Slope{1, 1} : Slope{2 * j + 1, 2 * i - 1};
+        // Rays below the near-edge corner cross cell (i, j - 1) first.
+        const Slope from = (j >= 1 && solid(i, j - 1)) ? Slope{2 * j - 1, 2 * i - 1} : part_lo;
+        if (!(from < part_hi)) return;
+        auto it = std::partition_point(windows_.begin(), windows_.end(),
+                                       [&from](const Window& w) { return !(from < w.hi); });
+        double f = 0;
+        bool any = false, whole = false;
+        for (; it != windows_.end() && it->lo < part_hi; ++it) {
+            const Slope a = it->lo < from ? from : it->lo;
+            const Slope b = part_hi < it->hi ? part_hi : it->hi;
+            if (!(a < b)) continue;
+            any = true;
+            whole = whole || (same(a, part_lo) && same(b, part_hi));
+            f += area_below(i, j, b.n, b.d) - area_below(i, j, a.n, a.d);
+        }
+        if (!any) return;  // wholly shadowed
+        if (j == 0 || j == i) {
+            cover_half(i, j, whole ? 0.5 : f, whole);
+        } else if (whole) {
+            emit_run(i, j, j);
+        } else {
+            cov_->interior.push_back({.x = o_.x(light_, i, j), .y = o_.y(light_, i, j), .f = f});
+        }
     }
 
     // Far steps of the course: walks every pixel of step i that no window holds
@@ -312,6 +436,8 @@ private:
     bool axis_open_ = false;  // course: no solid cell yet on the light's row or column (this octant's side)
     std::vector<Window> windows_, next_;
     std::vector<std::int64_t> solids_;  // scratch for cut()
+    CoverageSink* cov_ = nullptr;       // set: analytic coverage instead of centres
+    std::vector<std::int64_t> boundary_;  // scratch for cover_step()
 };
 
 }  // namespace
@@ -349,6 +475,53 @@ VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation ligh
     }
     lit.merge_transposed(columns);
     return lit;
+}
+
+CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Box targets, std::int64_t max_d2,
+                           SweepCounts& counts) {
+    const Box box = targets.intersect(obstacles.bounds());
+    CoverageMap map{.full = VisibilityMask(box), .partial = {}};
+    if (box.empty() || max_d2 < 0) return map;
+    VisibilityMask columns(Box{box.y0, box.x0, box.y1, box.x1});
+    // The light's own cell never blocks: its pixel sees the light everywhere.
+    if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) {
+        map.full.set(light.x, light.y);
+    }
+    CoverageSink sink;
+    for (int sy : {1, -1}) {
+        for (int sx : {1, -1}) {
+            for (bool transposed : {false, true}) {
+                const Octant octant{.sx = sx,
+                                    .sy = sy,
+                                    .transposed = transposed,
+                                    .owns_axis = transposed ? sx > 0 : sy > 0,
+                                    .owns_diagonal = !transposed};
+                OctantSweep(obstacles, light, octant, SweepModel::exact, max_d2, box, map.full, columns, counts, &sink)
+                    .run();
+            }
+        }
+    }
+    map.full.merge_transposed(columns);
+    // Each boundary pixel has a half from each of its two octants (none when shadowed).
+    const auto row_major = [](const auto& a, const auto& b) { return a.y < b.y || (a.y == b.y && a.x < b.x); };
+    std::sort(sink.halves.begin(), sink.halves.end(), row_major);
+    for (std::size_t k = 0; k < sink.halves.size();) {
+        const CoverageSink::Half& h = sink.halves[k];
+        std::size_t next = k + 1;
+        while (next < sink.halves.size() && sink.halves[next].x == h.x && sink.halves[next].y == h.y) ++next;
+        bool whole = true;
+        double f = 0;
+        for (std::size_t m = k; m < next; ++m) whole = whole && sink.halves[m].whole, f += sink.halves[m].f;
+        if (whole && next - k == 2) {
+            map.full.set(h.x, h.y);
+        } else {
+            sink.interior.push_back({.x = h.x, .y = h.y, .f = f});
+        }
+        k = next;
+    }
+    std::sort(sink.interior.begin(), sink.interior.end(), row_major);
+    map.partial = std::move(sink.interior);
+    return map;
 }
 
 }  // namespace raycaster::detail
