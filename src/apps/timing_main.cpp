@@ -97,18 +97,21 @@ const std::vector<std::string> kSweepColumns = {
     "sweep", "scene", "renderer", "engine", "width", "height", "lights", "layout", "density", "obstacle_fraction",
     "strength", "threads", "column_chunk", "rep", "seconds", "pixels_per_second", "differing_fraction", "threads_started",
     "pairs_considered", "obstacle_pixels", "culled_by_radius", "saturated", "adjacent", "clear_boxes", "lit",
-    "walks", "steps", "shadowed", "sweep_steps", "sweep_windows", "sweep_runs", "sweep_cells", "prepare_seconds",
+    "walks", "steps", "shadowed", "sweep_steps", "sweep_windows", "sweep_runs", "sweep_cells", "coverage_full",
+    "coverage_empty", "coverage_partial", "prepare_seconds",
     "light_seconds", "shade_seconds", "seed"};
 
 // One thing to time on a configuration: a library engine or a peer.
 struct Measured {
-    std::string renderer;  // "course" (the library, pruned), "naive", "exact" or "libtcod"
+    std::string renderer;  // "course" (the library, pruned), "naive", "exact", "precise", "analytic" or "libtcod"
     Engine engine = Engine::sequential;
     int threads = 1;
     int column_chunk = 0;
     bool library = true;  // renders through raycaster::render (so must be course-exact with course visibility)
     bool prune = true;
     Visibility visibility = Visibility::course;
+    Shading shading = Shading::course;
+    Coverage coverage = Coverage::samples;
     int reps = 1;  // measured repetitions
 };
 
@@ -125,7 +128,9 @@ Outcome render_once(const Measured& m, const Image& scene, const std::vector<Lig
                                     .max_threads = m.threads,
                                     .column_chunk = m.column_chunk,
                                     .prune = m.prune,
-                                    .visibility = m.visibility};
+                                    .visibility = m.visibility,
+                                    .shading = m.shading,
+                                    .coverage = m.coverage};
         RenderStats stats;
         o.seconds = seconds_of([&] { o.image = render(scene, lights, options, &stats); });
         o.stats = stats;
@@ -163,12 +168,12 @@ std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double
         };
         counts({static_cast<std::uint64_t>(s.threads), s.pairs_considered, s.obstacle_pixels, s.culled_by_radius,
                 s.saturated, s.adjacent, s.clear_boxes, s.lit, s.walks, s.steps, s.shadowed, s.sweep_steps,
-                s.sweep_windows, s.sweep_runs, s.sweep_cells});
+                s.sweep_windows, s.sweep_runs, s.sweep_cells, s.coverage_full, s.coverage_empty, s.coverage_partial});
         r.push_back(csv_number(s.prepare_seconds));
         r.push_back(csv_number(s.light_seconds));
         r.push_back(csv_number(s.shade_seconds));
     } else {
-        r.insert(r.end(), 18, "");  // a peer outside the library has no counters
+        r.insert(r.end(), 21, "");  // a peer outside the library has no counters
     }
     r.push_back(c.scene_file.empty() ? std::to_string(seed) : "");
     return r;
@@ -242,6 +247,19 @@ int run_sweeps(const TimingOptions& options, CsvWriter& csv) {
                     break;
                 case Peer::exact:
                     measured.push_back({.renderer = "exact", .visibility = Visibility::exact, .reps = options.reps});
+                    break;
+                case Peer::precise:
+                    measured.push_back({.renderer = "precise",
+                                        .visibility = Visibility::exact,
+                                        .shading = Shading::precise,
+                                        .reps = options.reps});
+                    break;
+                case Peer::analytic:
+                    measured.push_back({.renderer = "analytic",
+                                        .visibility = Visibility::exact,
+                                        .shading = Shading::precise,
+                                        .coverage = Coverage::analytic,
+                                        .reps = options.reps});
                     break;
                 case Peer::libtcod:
                     measured.push_back({.renderer = "libtcod", .library = false, .reps = options.reps});

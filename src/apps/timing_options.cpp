@@ -53,6 +53,8 @@ std::string_view peer_name(Peer peer) {
         case Peer::naive: return "naive";
         case Peer::exact: return "exact";
         case Peer::libtcod: return "libtcod";
+        case Peer::precise: return "precise";
+        case Peer::analytic: return "analytic";
     }
     return "unknown";
 }
@@ -134,9 +136,14 @@ std::unique_ptr<CLI::App> timing_app(TimingOptions& o) {
         ->type_name("S,...")->group(sweep);
     app->add_option("--scene", o.scenes, "Measure this scene instead of generated ones (repeatable)")
         ->check(file_name())->type_name("FILE.png")->group(sweep);
-    app->add_option("--peer", o.peers, "Also measure naive (prune off), exact (exact visibility) and/or libtcod (FOV_SHADOW)")
+    app->add_option("--peer", o.peers, "Also measure naive (prune off), exact (exact visibility), precise (--quality exact), analytic "
+                    "(--quality analytic) and/or libtcod (FOV_SHADOW)")
         ->delimiter(',')
-        ->transform(one_of<Peer>({{"naive", Peer::naive}, {"exact", Peer::exact}, {"libtcod", Peer::libtcod}}))
+        ->transform(one_of<Peer>({{"naive", Peer::naive},
+                                    {"exact", Peer::exact},
+                                    {"precise", Peer::precise},
+                                    {"analytic", Peer::analytic},
+                                    {"libtcod", Peer::libtcod}}))
         ->type_name("P,...")->group(sweep);
     app->add_option("--naive-reps", o.naive_reps,
                     "Measured runs of the naive peer, which takes seconds (default: --reps)")

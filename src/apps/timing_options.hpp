@@ -26,6 +26,8 @@ enum class Peer {
     naive,    // the same library with prune = false: every (pixel, light) pair walked
     exact,    // the same library with exact visibility (--visibility exact), pruned
     libtcod,  // libtcod's FOV_SHADOW per light with the course's colour arithmetic
+    precise,  // the same library at --quality exact (exact visibility, precise shading)
+    analytic, // the same library at --quality analytic (analytic coverage)
 };
 std::string_view peer_name(Peer peer);
 
