@@ -204,6 +204,7 @@ struct Mode {
     Shading shading;
     int samples;
     bool area_lights;  // keep each light's radius; otherwise every light is a point
+    Coverage coverage = Coverage::samples;
 };
 
 const std::vector<Mode>& study_modes() {
@@ -214,6 +215,8 @@ const std::vector<Mode>& study_modes() {
         {"samples2", Visibility::exact, Shading::precise, 2, false},
         {"samples4", Visibility::exact, Shading::precise, 4, false},
         {"samples8", Visibility::exact, Shading::precise, 8, false},
+        {"samples16", Visibility::exact, Shading::precise, 16, false},
+        {"analytic", Visibility::exact, Shading::precise, 1, false, Coverage::analytic},
         {"soft", Visibility::exact, Shading::precise, 8, true},
     };
     return modes;
@@ -337,7 +340,10 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
              << (ce.mean_abs > kConvergenceLimit ? " NOT CONVERGED" : "") << "\n";
         row("truth-check12", scene.name, check_seconds, ce);
         for (const Mode& mode : study_modes()) {
-            const RenderOptions o{.visibility = mode.visibility, .shading = mode.shading, .samples = mode.samples};
+            const RenderOptions o{.visibility = mode.visibility,
+                                  .shading = mode.shading,
+                                  .samples = mode.samples,
+                                  .coverage = mode.coverage};
             const std::vector<Light> lights = mode.area_lights ? scene.lights : as_points(scene.lights);
             const auto [img, seconds] = timed_render(scene.image, lights, o, reps);
             const ErrorStats e = compare_images(truth, img);

@@ -69,9 +69,11 @@ struct PartialPixel {
 // One light's coverage over a box: the pixels wholly lit, and the partial ones.
 struct CoverageMap {
     VisibilityMask full;                // f = 1 (solid pixels may be set: they shade to black)
-    std::vector<PartialPixel> partial;  // open pixels only, sorted by (y, x), each once
+    std::vector<PartialPixel> partial;  // open pixels only, each once, grouped by row (box.y0 first)
+    std::vector<std::uint32_t> row_start;  // partial[row_start[y - y0] .. row_start[y - y0 + 1]) is row y
 
-    // Calls fn(x, f) for the partial pixels of row y with x0 <= x < x1, left to right.
+    // Calls fn(x, f) for the partial pixels of row y with x0 <= x < x1 (in a fixed
+    // order, not necessarily by x).
     template <class Fn>
     void for_each_partial(int y, int x0, int x1, Fn&& fn) const;
 };
@@ -85,10 +87,13 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
 
 template <class Fn>
 void CoverageMap::for_each_partial(int y, int x0, int x1, Fn&& fn) const {
-    auto it = std::lower_bound(partial.begin(), partial.end(), std::pair{y, x0}, [](const PartialPixel& p, auto key) {
-        return p.y < key.first || (p.y == key.first && p.x < key.second);
-    });
-    for (; it != partial.end() && it->y == y && it->x < x1; ++it) fn(it->x, it->f);
+    const Box box = full.box();
+    if (y < box.y0 || y >= box.y1 || row_start.empty()) return;
+    const std::size_t row = static_cast<std::size_t>(y - box.y0);
+    for (std::uint32_t k = row_start[row]; k < row_start[row + 1]; ++k) {
+        const PartialPixel& p = partial[k];
+        if (p.x >= x0 && p.x < x1) fn(p.x, p.f);
+    }
 }
 
 }  // namespace raycaster::detail

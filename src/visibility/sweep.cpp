@@ -1,6 +1,7 @@
 #include "visibility/sweep.hpp"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 
 #include "visibility/coverage.hpp"
@@ -91,25 +92,42 @@ std::int64_t last_touch(const Window& w, std::int64_t i) {
     return ceil_div(w.hi.n * (2 * i + 1) + w.hi.d, 2 * w.hi.d) - 1;
 }
 //   the first whose whole part lies in [lo, hi]: max((2j - 1) / (2i + 1), 0) >= lo;
-std::int64_t full_from(const Window& w, std::int64_t i) {
-    return w.lo.n == 0 ? 0 : ceil_div(w.lo.n * (2 * i + 1) + w.lo.d, 2 * w.lo.d);
-}
 //   the last one:                               min((2j + 1) / (2i - 1), 1) <= hi.
-std::int64_t full_to(const Window& w, std::int64_t i) {
-    return w.hi.n >= w.hi.d ? i : floor_div_signed(w.hi.n * (2 * i - 1) - w.hi.d, 2 * w.hi.d);
+// Both lie within two pixels of the first and last touching ones, since
+// (2j + 3) / (2i + 1) >= (2j + 1) / (2i - 1) for j <= i - 1: they are found from
+// those (`near`, within [0, i]) by cross-multiplication, without a division.
+std::int64_t full_from(const Window& w, std::int64_t i, std::int64_t near) {
+    if (w.lo.n == 0) return 0;
+    const auto starts_in = [&](std::int64_t j) { return (2 * j - 1) * w.lo.d >= w.lo.n * (2 * i + 1); };
+    std::int64_t j = std::max<std::int64_t>(near, 1);
+    while (!starts_in(j)) ++j;  // at most two steps
+    while (j > 1 && starts_in(j - 1)) --j;
+    return j;
+}
+std::int64_t full_to(const Window& w, std::int64_t i, std::int64_t near) {
+    if (w.hi.n >= w.hi.d) return i;
+    const auto ends_in = [&](std::int64_t j) { return (2 * j + 1) * w.hi.d <= w.hi.n * (2 * i - 1); };
+    std::int64_t j = std::min(near, i);
+    while (j >= 0 && !ends_in(j)) --j;  // at most two steps
+    while (j + 1 < i && ends_in(j + 1)) ++j;
+    return j;
 }
 
 // What the octants of one coverage sweep hand back besides the fully lit runs.
 struct CoverageSink {
-    // A pixel on an octant's boundary (j = 0 or j = i): each of the two octants
-    // that share it gives its half.
+    // The pixels on the eight rays where two octants meet (the light's row and
+    // column, both ways, and the four diagonals), by line and major distance i:
+    // each of the two octants that share one gives its half.
     struct Half {
-        int x = 0, y = 0;
-        double f = 0;        // the lit area of this half
-        bool whole = false;  // this half is wholly lit (f = 1/2)
+        double f = 0;         // the lit area of the halves given so far
+        std::uint8_t parts = 0;  // halves given (one per octant that lights some of it)
+        std::uint8_t whole = 0;  // of which wholly lit (f = 1/2 each)
     };
+    explicit CoverageSink(std::size_t reach) {
+        for (auto& line : halves) line.resize(reach + 1);
+    }
     std::vector<PartialPixel> interior;  // partial pixels inside an octant
-    std::vector<Half> halves;
+    std::array<std::vector<Half>, 8> halves;
 };
 
 // One octant: local (i, j) is the pixel at major distance i and minor distance j.
@@ -262,7 +280,7 @@ private:
             if (!(w.lo < w.hi)) continue;  // a zero-width window (between corners) lights no area
             const std::int64_t t0 = std::max(first_touch(w, i), j_lo_), t1 = std::min(last_touch(w, i), j_cap);
             if (t0 > t1) continue;
-            const std::int64_t f0 = std::max(full_from(w, i), t0), f1 = std::min(full_to(w, i), t1);
+            const std::int64_t f0 = std::max(full_from(w, i, t0), t0), f1 = std::min(full_to(w, i, t1), t1);
             if (f0 > f1) {
                 for (std::int64_t j = t0; j <= t1; ++j) boundary_.push_back(j);
                 continue;
@@ -282,7 +300,7 @@ private:
             }
             cover_full(i, run, f1);
         }
-        std::sort(boundary_.begin(), boundary_.end());
+        if (!std::is_sorted(boundary_.begin(), boundary_.end())) std::sort(boundary_.begin(), boundary_.end());
         boundary_.erase(std::unique(boundary_.begin(), boundary_.end()), boundary_.end());
         for (const std::int64_t j : boundary_) cover_pixel(i, j);
     }
@@ -297,7 +315,13 @@ private:
 
     void cover_half(std::int64_t i, std::int64_t j, double f, bool whole) {
         if (solid(i, j)) return;  // the partial list holds open pixels only
-        cov_->halves.push_back({.x = o_.x(light_, i, j), .y = o_.y(light_, i, j), .f = f, .whole = whole});
+        // Lines 0-3: the axes +x, -x, +y, -y; 4-7: the diagonals of the quadrants.
+        const int line = j == 0 ? (o_.transposed ? 2 + (o_.sy < 0) : (o_.sx < 0))
+                                : 4 + (o_.sx < 0) + 2 * (o_.sy < 0);
+        CoverageSink::Half& h = cov_->halves[static_cast<std::size_t>(line)][static_cast<std::size_t>(i)];
+        h.f += f;  // two terms at most: the same sum in either order
+        ++h.parts;
+        h.whole += whole ? 1 : 0;
     }
 
     // The lit area of pixel j's part at step i: rules (a) and (b) of coverage.hpp.
@@ -487,7 +511,7 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
     if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) {
         map.full.set(light.x, light.y);
     }
-    CoverageSink sink;
+    CoverageSink sink(static_cast<std::size_t>(integer_sqrt(max_d2)));
     for (int sy : {1, -1}) {
         for (int sx : {1, -1}) {
             for (bool transposed : {false, true}) {
@@ -502,25 +526,29 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
         }
     }
     map.full.merge_transposed(columns);
-    // Each boundary pixel has a half from each of its two octants (none when shadowed).
-    const auto row_major = [](const auto& a, const auto& b) { return a.y < b.y || (a.y == b.y && a.x < b.x); };
-    std::sort(sink.halves.begin(), sink.halves.end(), row_major);
-    for (std::size_t k = 0; k < sink.halves.size();) {
-        const CoverageSink::Half& h = sink.halves[k];
-        std::size_t next = k + 1;
-        while (next < sink.halves.size() && sink.halves[next].x == h.x && sink.halves[next].y == h.y) ++next;
-        bool whole = true;
-        double f = 0;
-        for (std::size_t m = k; m < next; ++m) whole = whole && sink.halves[m].whole, f += sink.halves[m].f;
-        if (whole && next - k == 2) {
-            map.full.set(h.x, h.y);
-        } else {
-            sink.interior.push_back({.x = h.x, .y = h.y, .f = f});
+    // A pixel where two octants meet is wholly lit when both halves are.
+    static constexpr int kStep[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
+    for (std::size_t line = 0; line < 8; ++line) {
+        for (std::size_t i = 1; i < sink.halves[line].size(); ++i) {
+            const CoverageSink::Half& h = sink.halves[line][i];
+            if (h.parts == 0) continue;
+            const int x = light.x + kStep[line][0] * static_cast<int>(i);
+            const int y = light.y + kStep[line][1] * static_cast<int>(i);
+            if (h.whole == 2) {
+                map.full.set(x, y);
+            } else {
+                sink.interior.push_back({.x = x, .y = y, .f = h.f});
+            }
         }
-        k = next;
     }
-    std::sort(sink.interior.begin(), sink.interior.end(), row_major);
-    map.partial = std::move(sink.interior);
+    // Grouped by row (a counting sort), for the kernel's regions.
+    const std::size_t rows = static_cast<std::size_t>(box.y1 - box.y0);
+    map.row_start.assign(rows + 1, 0);
+    for (const PartialPixel& p : sink.interior) ++map.row_start[static_cast<std::size_t>(p.y - box.y0) + 1];
+    for (std::size_t r = 0; r < rows; ++r) map.row_start[r + 1] += map.row_start[r];
+    map.partial.resize(sink.interior.size());
+    std::vector<std::uint32_t> next(map.row_start.begin(), map.row_start.end() - 1);
+    for (const PartialPixel& p : sink.interior) map.partial[next[static_cast<std::size_t>(p.y - box.y0)]++] = p;
     return map;
 }
 
