@@ -21,11 +21,19 @@
 //   exact          exact / course / 1, points
 //   exact+precise  exact / precise / 1, points
 //   samples2/4/8   exact / precise / 2, 4, 8, points
+//   analytic       exact / precise / analytic coverage, points
 //   soft           exact / precise / 8, area lights sampled (radius kept)
-// Ground truth: exact / precise / 16, area lights sampled. Convergence check: the
-// same at 12 x 12 must be within 0.5 mean absolute error (0-255) of the truth on
-// every scene, or the study fails; the 12 x 12 rows are written as mode
-// "truth-check12".
+// Ground truth (ground_truth_options): analytic coverage where every light is a
+// point; exact / precise / 16 with area lights sampled where some light has an
+// area (the soft scene). Convergence check, within 0.5 mean absolute error (0-255)
+// of the truth on every scene or the study fails: 16 x 16 samples against analytic
+// coverage (rows "truth-check16"), or, with area lights, the 12 x 12 render against
+// the 16 x 16 one (rows "truth-check12").
+//
+// Targets, printed PASS or FAIL with the summary: analytic coverage within 1.5x
+// of exact+precise's time on every scene (the median of 31 paired ratios, the two
+// renders interleaved, so that the machine's drift cancels), and its mean error
+// against 16 x 16 samples (the former truth) no larger than samples4's.
 //
 // Timing: the sequential engine (one thread, no threading code), `reps` renders,
 // the median. Errors: over every channel of every pixel (obstacle pixels are black
@@ -215,7 +223,6 @@ const std::vector<Mode>& study_modes() {
         {"samples2", Visibility::exact, Shading::precise, 2, false},
         {"samples4", Visibility::exact, Shading::precise, 4, false},
         {"samples8", Visibility::exact, Shading::precise, 8, false},
-        {"samples16", Visibility::exact, Shading::precise, 16, false},
         {"analytic", Visibility::exact, Shading::precise, 1, false, Coverage::analytic},
         {"soft", Visibility::exact, Shading::precise, 8, true},
     };
@@ -300,8 +307,15 @@ ErrorStats compare_images(const Image& truth, const Image& actual) {
     return e;
 }
 
-RenderOptions ground_truth_options() {
+RenderOptions sampled_truth_options() {
     return RenderOptions{.visibility = Visibility::exact, .shading = Shading::precise, .samples = 16};
+}
+
+RenderOptions ground_truth_options(const std::vector<Light>& lights) {
+    if (std::any_of(lights.begin(), lights.end(), [](const Light& l) { return l.radius > 0; })) {
+        return sampled_truth_options();
+    }
+    return RenderOptions{.visibility = Visibility::exact, .shading = Shading::precise, .coverage = Coverage::analytic};
 }
 
 int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps, const RunContext& context) {
@@ -312,33 +326,47 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
     // Without a path the CSV goes to stdout and the summary to stderr.
     const bool to_stdout = csv_path.empty() || csv_path == "-";
     std::ostream& info = to_stdout ? std::cerr : std::cout;
-    constexpr double kConvergenceLimit = 0.5;  // mean abs error of 12x12 against 16x16
+    constexpr double kConvergenceLimit = 0.5;  // mean abs error of the check against the truth
     std::ostringstream text;
     CsvWriter csv(text, {"mode", "scene", "seconds", "mean_abs_error", "max_abs_error", "pct_pixels_off_by_more_than_2",
                          "psnr"});
     write_context(csv, context);
     csv.context("study", "seed " + std::to_string(seed) + "; " + std::to_string(reps) +
-                             " reps (median); sequential engine; ground truth exact+precise+16x16 with area lights");
+                             " reps (median); sequential engine; ground truth analytic coverage (exact+precise) for "
+                             "point lights, exact+precise+16x16 with area lights sampled");
     const auto row = [&csv](const std::string& mode, const std::string& scene, double seconds, const ErrorStats& e) {
         csv.row({mode, scene, csv_number(seconds), csv_number(e.mean_abs), std::to_string(e.max_abs),
                  csv_number(e.pct_off_by_2), csv_number(e.psnr)});
     };
     bool converged = true;
     struct Totals {
-        double seconds = 0, error = 0;
+        double seconds = 0, error = 0, error16 = 0;
     };
     std::map<std::string, Totals> totals;
+    std::vector<std::string> targets;
+    bool targets_hold = true;
+    const auto target = [&](bool ok, const std::string& what) {
+        targets.push_back(std::string(ok ? "PASS " : "FAIL ") + what);
+        targets_hold = targets_hold && ok;
+    };
     for (const StudyScene& scene : study_scenes(seed)) {
-        const auto [truth, truth_seconds] = timed_render(scene.image, scene.lights, ground_truth_options(), 1);
-        RenderOptions check = ground_truth_options();
-        check.samples = 12;
+        const RenderOptions truth_options = ground_truth_options(scene.lights);
+        const bool sampled_truth = truth_options.coverage == Coverage::samples;
+        const auto [truth, truth_seconds] = timed_render(scene.image, scene.lights, truth_options, 1);
+        // The check: 16 x 16 samples against analytic coverage, or 12 x 12 against
+        // 16 x 16 when the truth is sampled.
+        RenderOptions check = sampled_truth_options();
+        if (sampled_truth) check.samples = 12;
         const auto [near_truth, check_seconds] = timed_render(scene.image, scene.lights, check, 1);
         const ErrorStats ce = compare_images(truth, near_truth);
         if (ce.mean_abs > kConvergenceLimit) converged = false;
-        info << scene.name << ": ground truth " << format(truth_seconds, 3) << " s; 12x12 vs 16x16 mean abs "
+        const std::string check_name = sampled_truth ? "12x12 vs 16x16" : "16x16 vs analytic";
+        info << scene.name << ": ground truth " << format(truth_seconds, 3) << " s; " << check_name << " mean abs "
              << format(ce.mean_abs, 4) << ", max " << ce.max_abs
              << (ce.mean_abs > kConvergenceLimit ? " NOT CONVERGED" : "") << "\n";
-        row("truth-check12", scene.name, check_seconds, ce);
+        row(sampled_truth ? "truth-check12" : "truth-check16", scene.name, check_seconds, ce);
+        // 16 x 16 samples with the scene's own lights: the former truth, for the target.
+        const Image samples16 = sampled_truth ? truth : near_truth;
         for (const Mode& mode : study_modes()) {
             const RenderOptions o{.visibility = mode.visibility,
                                   .shading = mode.shading,
@@ -350,8 +378,28 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
             row(mode.name, scene.name, seconds, e);
             totals[mode.name].seconds += seconds;
             totals[mode.name].error += e.mean_abs;
+            totals[mode.name].error16 += compare_images(samples16, img).mean_abs;
         }
+        // Analytic coverage against exact+precise, interleaved and paired.
+        const std::vector<Light> points = as_points(scene.lights);
+        const RenderOptions exact{.visibility = Visibility::exact, .shading = Shading::precise};
+        const RenderOptions analytic{
+            .visibility = Visibility::exact, .shading = Shading::precise, .coverage = Coverage::analytic};
+        std::vector<double> ratios;
+        for (int k = 0; k < 31; ++k) {
+            const double a = timed_render(scene.image, points, analytic, 1).second;
+            const double b = timed_render(scene.image, points, exact, 1).second;
+            ratios.push_back(a / b);
+        }
+        const double ratio = median(ratios);
+        target(ratio <= 1.5, scene.name + ": analytic takes " + format(ratio, 3) +
+                                 "x exact+precise's time (median of 31 paired ratios; <= 1.5x)");
     }
+    const double scene_count = static_cast<double>(study_scenes(seed).size());
+    const double a16 = totals["analytic"].error16 / scene_count, s4 = totals["samples4"].error16 / scene_count,
+                 s8 = totals["samples8"].error16 / scene_count;
+    target(a16 <= s4, "against 16x16 samples, analytic's mean abs error " + format(a16, 4) + " <= samples4's " +
+                          format(s4, 4) + " (samples8's: " + format(s8, 4) + ")");
     if (to_stdout) {
         std::cout << text.str() << std::flush;
     } else {
@@ -374,9 +422,10 @@ int run_accuracy_study(const std::string& csv_path, std::uint64_t seed, int reps
                       t.error / static_cast<double>(scenes));
         info << line;
     }
+    for (const std::string& t : targets) info << t << "\n";
     if (!to_stdout) info << "wrote " << csv_path << "\n";
     if (!converged) {
-        std::cerr << "accuracy study: the ground truth has not converged (12x12 differs from 16x16 by more than "
+        std::cerr << "accuracy study: the ground truth has not converged (its check differs from it by more than "
                   << kConvergenceLimit << " mean abs error on some scene)\n";
         return 1;
     }

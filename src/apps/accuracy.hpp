@@ -49,7 +49,14 @@ struct ErrorStats {
 // Precondition: both images have the same size. Throws std::invalid_argument otherwise.
 ErrorStats compare_images(const Image& truth, const Image& actual);
 
-// The study's ground-truth options: exact visibility, precise shading, 16 x 16 samples.
-RenderOptions ground_truth_options();
+// The study's ground truth for a scene lit by `lights`: analytic coverage (exact
+// visibility, precise shading, the exact lit area of every pixel) when every light
+// is a point, and sampled_truth_options() when some light has an area (analytic
+// coverage covers point lights only). Analytic coverage became the truth because
+// N x N samples converge to it: against 64 x 64 samples it errs less than 16 x 16
+// does (docs/accuracy.md has the measurement).
+RenderOptions ground_truth_options(const std::vector<Light>& lights);
+// Exact visibility, precise shading, 16 x 16 samples (area lights sampled).
+RenderOptions sampled_truth_options();
 
 }  // namespace raycaster::apps

@@ -1,7 +1,6 @@
 #include "visibility/sweep.hpp"
 
 #include <algorithm>
-#include <array>
 #include <numeric>
 
 #include "visibility/coverage.hpp"
@@ -123,11 +122,11 @@ struct CoverageSink {
         std::uint8_t parts = 0;  // halves given (one per octant that lights some of it)
         std::uint8_t whole = 0;  // of which wholly lit (f = 1/2 each)
     };
-    explicit CoverageSink(std::size_t reach) {
-        for (auto& line : halves) line.resize(reach + 1);
-    }
+    explicit CoverageSink(std::size_t reach) : stride(reach + 1), halves(8 * stride) {}
+    Half& half(int line, std::int64_t i) { return halves[static_cast<std::size_t>(line) * stride + static_cast<std::size_t>(i)]; }
+    std::size_t stride;                  // i = 0 .. reach on each line
+    std::vector<Half> halves;            // line-major
     std::vector<PartialPixel> interior;  // partial pixels inside an octant
-    std::array<std::vector<Half>, 8> halves;
 };
 
 // One octant: local (i, j) is the pixel at major distance i and minor distance j.
@@ -195,7 +194,8 @@ public:
             std::size_t kept = 0;
             for (const Window& w : windows_) {
                 if (cov_) {  // kept while some pixel within the cap can still meet it
-                    if (first_touch(w, i) > j_cap) continue;
+                    // first_touch(w, i) > j_cap: pixel j_cap's part ends at or below lo.
+                    if ((2 * j_cap + 1) * w.lo.d <= w.lo.n * (2 * i - 1)) continue;
                     windows_[kept++] = w;
                     ++counts_.windows;
                     continue;
@@ -318,7 +318,7 @@ private:
         // Lines 0-3: the axes +x, -x, +y, -y; 4-7: the diagonals of the quadrants.
         const int line = j == 0 ? (o_.transposed ? 2 + (o_.sy < 0) : (o_.sx < 0))
                                 : 4 + (o_.sx < 0) + 2 * (o_.sy < 0);
-        CoverageSink::Half& h = cov_->halves[static_cast<std::size_t>(line)][static_cast<std::size_t>(i)];
+        CoverageSink::Half& h = cov_->half(line, i);
         h.f += f;  // two terms at most: the same sum in either order
         ++h.parts;
         h.whole += whole ? 1 : 0;
@@ -334,15 +334,27 @@ private:
         if (!(from < part_hi)) return;
         auto it = std::partition_point(windows_.begin(), windows_.end(),
                                        [&from](const Window& w) { return !(from < w.hi); });
+        // A(part_lo) = 0 for j >= 1 (the ray through the square's far bottom corner
+        // passes below it) and A(0) = 1/2 for j = 0; A(part_hi) = 1 for j < i (the
+        // ray through the near top corner passes above it): area_below gives these
+        // exactly too, without the division.
+        const auto area = [&](Slope s, bool at_lo, bool at_hi) {
+            if (at_lo) return j == 0 ? 0.5 : 0.0;
+            if (at_hi && j < i) return 1.0;
+            return area_below(i, j, s.n, s.d);
+        };
         double f = 0;
         bool any = false, whole = false;
         for (; it != windows_.end() && it->lo < part_hi; ++it) {
-            const Slope a = it->lo < from ? from : it->lo;
-            const Slope b = part_hi < it->hi ? part_hi : it->hi;
+            const bool clipped_lo = it->lo < from, clipped_hi = part_hi < it->hi;
+            const Slope a = clipped_lo ? from : it->lo;
+            const Slope b = clipped_hi ? part_hi : it->hi;
             if (!(a < b)) continue;
             any = true;
-            whole = whole || (same(a, part_lo) && same(b, part_hi));
-            f += area_below(i, j, b.n, b.d) - area_below(i, j, a.n, a.d);
+            const bool at_lo = (clipped_lo || same(a, from)) && same(from, part_lo);
+            const bool at_hi = clipped_hi || same(b, part_hi);
+            whole = whole || (at_lo && at_hi);
+            f += area(b, false, at_hi) - area(a, at_lo, false);
         }
         if (!any) return;  // wholly shadowed
         if (j == 0 || j == i) {
@@ -528,9 +540,9 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
     map.full.merge_transposed(columns);
     // A pixel where two octants meet is wholly lit when both halves are.
     static constexpr int kStep[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
-    for (std::size_t line = 0; line < 8; ++line) {
-        for (std::size_t i = 1; i < sink.halves[line].size(); ++i) {
-            const CoverageSink::Half& h = sink.halves[line][i];
+    for (int line = 0; line < 8; ++line) {
+        for (std::size_t i = 1; i < sink.stride; ++i) {
+            const CoverageSink::Half& h = sink.half(line, static_cast<std::int64_t>(i));
             if (h.parts == 0) continue;
             const int x = light.x + kStep[line][0] * static_cast<int>(i);
             const int y = light.y + kStep[line][1] * static_cast<int>(i);
@@ -547,8 +559,10 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
     for (const PartialPixel& p : sink.interior) ++map.row_start[static_cast<std::size_t>(p.y - box.y0) + 1];
     for (std::size_t r = 0; r < rows; ++r) map.row_start[r + 1] += map.row_start[r];
     map.partial.resize(sink.interior.size());
-    std::vector<std::uint32_t> next(map.row_start.begin(), map.row_start.end() - 1);
-    for (const PartialPixel& p : sink.interior) map.partial[next[static_cast<std::size_t>(p.y - box.y0)]++] = p;
+    for (const PartialPixel& p : sink.interior) map.partial[map.row_start[static_cast<std::size_t>(p.y - box.y0)]++] = p;
+    // Each row's start moved to the next row's: shift back.
+    for (std::size_t r = rows; r > 0; --r) map.row_start[r] = map.row_start[r - 1];
+    map.row_start[0] = 0;
     return map;
 }
 

@@ -1,6 +1,8 @@
 // Supersampling converges: on the accuracy study's scenes, the error against the
-// ground truth (exact + precise + 16 x 16, area lights sampled) does not increase as
-// N grows through 1, 2, 4, 8. And the study's error metrics, checked by hand.
+// ground truth (analytic coverage for point lights; exact + precise + 16 x 16 with
+// area lights sampled) does not increase as N grows through 1, 2, 4, 8, 16, and
+// on the point-light scenes it falls towards analytic coverage about like 1 / N.
+// And the study's error metrics, checked by hand.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,16 +19,24 @@ TEST(Convergence, ErrorNonIncreasingAsSamplesGrowOnStudyScenes) {
     const int w = hard::kDivisor > 1 ? 48 : 96, h = hard::kDivisor > 1 ? 32 : 64;
     for (const apps::StudyScene& scene : apps::study_scenes(1, w, h)) {
         SCOPED_TRACE(scene.name);
-        const Image truth = render(scene.image, scene.lights, apps::ground_truth_options());
-        double previous = 1e9;
-        for (int n : {1, 2, 4, 8}) {
-            RenderOptions o = apps::ground_truth_options();
+        const RenderOptions truth_options = apps::ground_truth_options(scene.lights);
+        const bool analytic = truth_options.coverage == Coverage::analytic;
+        EXPECT_EQ(analytic, scene.name != "soft") << "only the soft scene has area lights";
+        const Image truth = render(scene.image, scene.lights, truth_options);
+        double previous = 1e9, at2 = 0;
+        for (int n : {1, 2, 4, 8, 16}) {
+            RenderOptions o = apps::sampled_truth_options();
             o.samples = n;
             const apps::ErrorStats e = apps::compare_images(truth, render(scene.image, scene.lights, o));
             EXPECT_LE(e.mean_abs, previous) << "samples " << n;
+            if (n == 2) at2 = e.mean_abs;
             previous = e.mean_abs;
         }
-        EXPECT_LT(previous, 1.0) << "8 x 8 is within one level of the truth on average";
+        EXPECT_LT(previous, 0.5) << "16 x 16 is within half a level of the truth on average";
+        // From 2 x 2 to 16 x 16 (8 times the N), 1 / N would cut the error 8 times;
+        // the 8-bit rounding and the falloff's variation across a pixel (analytic
+        // takes it at the centre) leave a floor, so ask for 4 times.
+        if (analytic) EXPECT_LT(previous, at2 / 4) << "2 x 2: " << at2 << ", 16 x 16: " << previous;
     }
 }
 
