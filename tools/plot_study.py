@@ -12,6 +12,7 @@ and writes:
   cluster.png     spread against clustered lights (load balance);
   peers.png       the course renderer against the naive walk and libtcod;
   sum_lab.png     Task 0, the pthread array sum;
+  convergence.png N x N samples' error against analytic coverage, with 1/N (point-light scenes);
   accuracy.png    the accuracy study: time against error per mode, the Pareto front
       (the drawing tools/plot_accuracy makes);
   summary.md      the peers and accuracy tables and the findings, as markdown for the README;
@@ -27,6 +28,7 @@ import argparse
 import io
 import os
 import re
+import statistics
 import sys
 import textwrap
 from xml.sax.saxutils import escape
@@ -355,6 +357,38 @@ def draw_accuracy(ax, acc, fontsize=9):
     ax.grid(True, which="both", alpha=0.3)
 
 
+def convergence_points(acc):
+    """{scene: [(N, error)]}: N x N samples against analytic coverage on the scenes whose
+    truth is analytic coverage (their check is 16 x 16 samples); empty without them."""
+    samples = sorted((int(m[len("samples"):]), m) for m in acc.modes
+                     if m.startswith("samples") and m[len("samples"):].isdigit())
+    out = {}
+    for scene, check in acc.truth_check.items():
+        if check["check"] != 16:
+            continue
+        out[scene] = [(n, acc.cell(m, scene)) for n, m in samples] + [(16, check["mean_abs_error"])]
+    return out
+
+
+def draw_convergence(ax, acc, fontsize=9):
+    """N x N samples' mean error against analytic coverage, per point-light scene, with 1/N."""
+    points = convergence_points(acc)
+    for scene, pts in points.items():
+        ax.plot([n for n, _ in pts], [max(e, ACCURACY_FLOOR) for _, e in pts], "o-", label=scene)
+    if points:
+        first = [pts[0] for pts in points.values()]
+        n0 = first[0][0]
+        e0 = statistics.mean(e for _, e in first)
+        ns = sorted({n for pts in points.values() for n, _ in pts})
+        ax.plot(ns, [e0 * n0 / n for n in ns], "k--", label="1 / N")
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xlabel("N (N x N samples per pixel)")
+    ax.set_ylabel("mean abs error vs analytic coverage (0-255)")
+    ax.set_title("Samples converge to analytic coverage (point-light scenes)", fontsize=fontsize)
+    ax.grid(True, which="both", alpha=0.3)
+
+
 def finish(fig, ax, context, path, legend=True):
     if legend:
         ax.legend(fontsize=7, loc="best")
@@ -410,6 +444,8 @@ def write_pngs(tables, out, acc=None):
         fig.savefig(path, dpi=130)
         plt.close(fig)
         written.append(path)
+        if convergence_points(acc):
+            single("convergence.png", draw_convergence, acc)
     return written
 
 
@@ -599,7 +635,9 @@ def accuracy_findings(acc):
                   "it with timing --accuracy).")
         return {"setup": absent, "results": absent, "analysis": None}
     truth = acc.truth or "the finest mode"
-    check = re.search(r"(\d+)$", sd.TRUTH_CHECK).group(1)
+    kinds = sorted({r["check"] for r in acc.truth_check.values()}, reverse=True)
+    check_text = " or ".join(("16 x 16 samples (point lights: samples converge to analytic coverage)" if n == 16
+                              else f"its {n} x {n} render (area lights)") for n in kinds) or "nothing"
     scenes = "; ".join(f"{s}: {SCENE_NOTES[s]}" if s in SCENE_NOTES else s for s in acc.scenes)
     samples = sorted((int(m[len("samples"):]), m) for m in acc.modes
                      if m.startswith("samples") and m[len("samples"):].isdigit())
@@ -607,9 +645,10 @@ def accuracy_findings(acc):
              f"renders {len(acc.scenes)} generated scenes ({scenes}) in {len(acc.modes)} modes: fast, course or "
              "exact visibility with course shading; exact with precise shading"
              + (f", also with {', '.join(f'{n} x {n}' for n, _ in samples)} samples (samplesN)" if samples else "")
+             + ("; analytic, the exact lit area of each pixel times the light at its centre" if "analytic" in acc.modes
+                else "")
              + "; soft, the finest sampling with area lights, which the other modes treat as points. Every channel "
-             f"of every pixel is compared with a ground truth ({truth}), itself checked against its {check} x "
-             f"{check} render.")
+             f"of every pixel is compared with a ground truth ({truth}), itself checked against {check_text}.")
     t = {m: acc.seconds(m) for m in acc.modes}
     e = {m: acc.error(m) for m in acc.modes}
     by_time = sorted(acc.modes, key=lambda m: t[m])
@@ -641,8 +680,8 @@ def accuracy_findings(acc):
                                     for s in acc.scenes) + ").")
     if acc.truth_check:
         worst = max(acc.truth_check.values(), key=lambda r: r["mean_abs_error"])
-        text += (f" The ground truth's {check} x {check} render is within {fmt_e(worst['mean_abs_error'])} "
-                 f"(mean abs) of it on every scene, the largest on {worst['scene']}.")
+        text += (f" The ground truth's check is within {fmt_e(worst['mean_abs_error'])} (mean abs) of it on every "
+                 f"scene, the largest on {worst['scene']} ({worst['check']} x {worst['check']} samples).")
     results = text
 
     A = []
@@ -696,6 +735,20 @@ def accuracy_findings(acc):
                                  f"{acc.cell('soft', s, 'seconds') / acc.cell(s8, s, 'seconds'):.1f}x the time"
                                  for s in area)
                      + f" of {s8}; on the other scenes its error equals {s8}'s (their lights are points).")
+    if "analytic" in e and "exact+precise" in e:
+        ratio = {sc: acc.cell("analytic", sc, "seconds") / acc.cell("exact+precise", sc, "seconds")
+                 for sc in acc.scenes}
+        worst = max(ratio, key=ratio.get)
+        text = ("Analytic coverage runs the exact sweep once per light and computes an area only where a shadow "
+                "edge or a solid cell below cuts a pixel, so it costs about what exact+precise costs: "
+                f"{t['analytic'] / t['exact+precise']:.2f}x its total time, {ratio[worst]:.2f}x on {worst} "
+                "(single medians of this run)")
+        finer = [m for _, m in samples if e[m] > e["analytic"]]
+        if finer:
+            text += (f", for a mean error of {fmt_e(e['analytic'])} against {', '.join(f'{m} {fmt_e(e[m])}' for m in finer)}"
+                     " (the point-light scenes' truth is analytic coverage itself: the error left is the soft "
+                     "scene's missing penumbra)")
+        A.append(text + ".")
     analysis = "Why accuracy costs what it does. " + " ".join(A) if A else None
     return {"setup": setup, "results": results, "analysis": analysis}
 

@@ -154,7 +154,9 @@ def machine_line(context):
 
 ACCURACY_COLUMNS = ("mode", "scene", "seconds", "mean_abs_error", "max_abs_error", "pct_pixels_off_by_more_than_2",
                     "psnr")
-TRUTH_CHECK = "truth-check12"  # the ground truth's convergence check, not a mode
+# The ground truth's convergence checks, not modes: 16 x 16 samples against analytic
+# coverage (point lights), or 12 x 12 against 16 x 16 samples (area lights).
+TRUTH_CHECKS = ("truth-check16", "truth-check12")
 
 
 def pareto(points):
@@ -176,7 +178,8 @@ class Accuracy:
 
     modes and scenes keep the CSV's order; cell(mode, scene, column) is one number;
     points[mode] = (seconds summed over the scenes, mean_abs_error averaged over them);
-    front = the Pareto front of points; truth_check = the convergence rows by scene.
+    front = the Pareto front of points; truth_check = the convergence rows by scene, each
+    with "check" = N of its N x N render.
     Raises ValueError when the file is not such a CSV."""
 
     def __init__(self, path):
@@ -191,7 +194,8 @@ class Accuracy:
         self.truth_check = {}
         for raw in reader:
             row = {k: (float(v) if k in ACCURACY_COLUMNS[2:] and v not in ("", None) else v) for k, v in raw.items()}
-            if row["mode"] == TRUTH_CHECK:
+            if row["mode"] in TRUTH_CHECKS:
+                row["check"] = int(row["mode"][len("truth-check"):])
                 self.truth_check[row["scene"]] = row
                 continue
             if row["mode"] not in self.modes:

@@ -1,4 +1,5 @@
-// The CLI's accuracy flags (--quality, --visibility, --shading, --samples): each
+// The CLI's accuracy flags (--quality, --visibility, --shading, --samples,
+// --coverage): each
 // render equals the library's render with the same options, --quality is
 // overridden by explicit flags, and contradictions are usage errors (exit 2, no
 // output file).
@@ -40,11 +41,12 @@ protected:
     void TearDown() override { fs::remove_all(dir_); }
 
     // Runs the CLI on the scene and lights with `flags`; returns the exit status.
-    int run(const std::string& flags) {
+    // `lights` names the lights file in the test's folder; stderr goes to err.txt.
+    int run(const std::string& flags, const std::string& lights = "lights.json") {
         fs::remove(out());
         const std::string cmd = cli_.string() + " " + (dir_ / "scene.png").string() + " --lights " +
-                                (dir_ / "lights.json").string() + " " + flags + " -o " + out().string() +
-                                " > /dev/null 2>&1";
+                                (dir_ / lights).string() + " " + flags + " -o " + out().string() + " > /dev/null 2> " +
+                                (dir_ / "err.txt").string();
         const int status = std::system(cmd.c_str());
         return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     }
@@ -89,6 +91,54 @@ TEST_F(CliModes, ContradictionsAndBadValuesAreUsageErrors) {
         EXPECT_EQ(run(flags), 2) << flags;
         EXPECT_FALSE(fs::exists(out())) << flags;
     }
+}
+
+TEST_F(CliModes, AnalyticCoverageImpliesExactPreciseAndRefusesContradictions) {
+    std::ofstream(dir_ / "points.json") << R"({"lights": [{"x": 4, "y": 5, "color": [255, 120, 60], "strength": 90},)"
+                                        << R"( {"x": 18, "y": 11, "color": [60, 140, 255], "strength": 60}]})";
+    std::vector<Light> points = lights_;
+    points[1].radius = 0;
+    const Image want = render(scene_, points, quality_options(Quality::analytic));
+    for (const std::string flags : {"--coverage analytic", "--quality analytic", "--quality exact --coverage analytic",
+                                    "--coverage analytic --visibility exact --shading precise --samples 1"}) {
+        ASSERT_EQ(run(flags + " --engine lights --threads 2", "points.json"), 0) << flags;
+        EXPECT_TRUE(testing::same_image(want, read_png(out().string()))) << flags;
+    }
+    const auto error = [this] {
+        std::ifstream in(dir_ / "err.txt");
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    struct Refused {
+        std::string flags, message;
+    };
+    const std::vector<Refused> refused = {
+        {"--coverage analytic --visibility course",
+         "raycaster: error: --coverage analytic contradicts --visibility course (it needs exact visibility, precise "
+         "shading and one sample)\n"},
+        {"--coverage analytic --shading course",
+         "raycaster: error: --coverage analytic contradicts --shading course (it needs exact visibility, precise "
+         "shading and one sample)\n"},
+        {"--coverage analytic --samples 4",
+         "raycaster: error: --coverage analytic contradicts --samples 4 (it needs exact visibility, precise shading "
+         "and one sample)\n"},
+        {"--quality fine --coverage analytic",
+         "raycaster: error: --coverage analytic contradicts --quality fine (it needs exact visibility, precise "
+         "shading and one sample)\n"},
+        {"--quality analytic --visibility course",
+         "raycaster: error: --quality analytic contradicts --visibility course (it needs exact visibility, precise "
+         "shading and one sample)\n"},
+    };
+    for (const Refused& r : refused) {
+        EXPECT_EQ(run(r.flags, "points.json"), 2) << r.flags;
+        EXPECT_EQ(error(), r.message) << r.flags;
+        EXPECT_FALSE(fs::exists(out())) << r.flags;
+    }
+    // Area lights are refused, not silently made points.
+    EXPECT_EQ(run("--coverage analytic"), 2);
+    EXPECT_EQ(error(),
+              "raycaster: error: coverage 'analytic' covers point lights only: light 1 has radius 1.5 (sample area "
+              "lights with --samples instead)\n");
+    EXPECT_EQ(run("--coverage exact", "points.json"), 2);
 }
 
 }  // namespace
