@@ -10,6 +10,10 @@
 //     reach is lit;
 //   - samples == 1 and radius == 0: one centre-to-centre pair per pixel, decided by
 //     the visibility sweep (visibility/sweep.hpp), no sampling code runs;
+//   - analytic coverage (point lights, one sample): the coverage sweep
+//     (visibility/coverage.hpp) gives the wholly lit pixels as runs and the partial
+//     ones with their lit fraction f; a pixel receives the contribution at its
+//     centre times f (f = 1: the same bits as exact visibility);
 //   - otherwise: sampled pairs, each decided by the exact rule on sub-pixel points.
 //
 // Sampling. A pixel's N x N samples sit at the centres of an N x N grid over the
