@@ -115,6 +115,8 @@ TEST(Options, ModesAndRepeatableOptions) {
         {"--scene", "a.png", "--scene", "b,c.png", "--peer", "libtcod,naive", "--peer", "naive"});
     EXPECT_EQ(o.scenes, (std::vector<std::string>{"a.png", "b,c.png"}));  // a file name is not split at commas
     EXPECT_EQ(o.peers, (std::vector<Peer>{Peer::libtcod, Peer::naive}));  // asked twice, measured once
+    EXPECT_EQ(parse_timing_options({"--peer", "precise,analytic"}).peers,
+              (std::vector<Peer>{Peer::precise, Peer::analytic}));
     const TimingOptions sum = parse_timing_options({"--sum", "--sum-threads", "3,5", "--sum-elements", "1000"});
     EXPECT_EQ(sum.sum_threads, (std::vector<int>{3, 5}));
     EXPECT_EQ(sum.sum_elements, 1000u);
@@ -131,7 +133,7 @@ TEST(Options, ErrorsInCliElevensFormNameTheOptionAndTheValue) {
     EXPECT_EQ(error_of({"--engines", "gpu"}), "--engines: 'gpu' is not one of sequential,lights,columns");
     EXPECT_EQ(error_of({"--engines", "0"}), "--engines: '0' is not one of sequential,lights,columns");  // names only
     EXPECT_EQ(error_of({"--layouts", "ring"}), "--layouts: 'ring' is not one of assignment,cluster");
-    EXPECT_EQ(error_of({"--peer", "opencv"}), "--peer: 'opencv' is not one of naive,exact,libtcod");
+    EXPECT_EQ(error_of({"--peer", "opencv"}), "--peer: 'opencv' is not one of naive,exact,precise,analytic,libtcod");
     EXPECT_EQ(error_of({"--seed", "-1"}), "--seed: '-1' is not an integer in [0, 18446744073709551615]");
     EXPECT_EQ(error_of({"--seed", "18446744073709551616"}),
               "--seed: '18446744073709551616' is not an integer in [0, 18446744073709551615]");
