@@ -20,8 +20,8 @@
 //   course         course / course / 1, points (the course model)
 //   exact          exact / course / 1, points
 //   exact+precise  exact / precise / 1, points
-//   samples2/4/8   exact / precise / 2, 4, 8, points
 //   analytic       exact / precise / analytic coverage, points
+//   samples2/4/8   exact / precise / 2, 4, 8, points
 //   soft           exact / precise / 8, area lights sampled (radius kept)
 // Ground truth (ground_truth_options): analytic coverage where every light is a
 // point; exact / precise / 16 with area lights sampled where some light has an
@@ -220,10 +220,11 @@ const std::vector<Mode>& study_modes() {
         {"course", Visibility::course, Shading::course, 1, false},
         {"exact", Visibility::exact, Shading::course, 1, false},
         {"exact+precise", Visibility::exact, Shading::precise, 1, false},
+        // Timed right after exact+precise, its baseline, before the sampled modes run long.
+        {"analytic", Visibility::exact, Shading::precise, 1, false, Coverage::analytic},
         {"samples2", Visibility::exact, Shading::precise, 2, false},
         {"samples4", Visibility::exact, Shading::precise, 4, false},
         {"samples8", Visibility::exact, Shading::precise, 8, false},
-        {"analytic", Visibility::exact, Shading::precise, 1, false, Coverage::analytic},
         {"soft", Visibility::exact, Shading::precise, 8, true},
     };
     return modes;
