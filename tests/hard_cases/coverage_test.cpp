@@ -429,6 +429,23 @@ TEST(AnalyticRender, EveryEngineAndThreadCountGivesTheSameBits) {
     EXPECT_GT(partial, 0u);  // the partial path ran
 }
 
+TEST(AnalyticRender, WithoutPruningTheSameBits) {
+    // Without pruning the coverage sweep covers the whole image (no radius cull):
+    // beyond the cull every contribution rounds to 0 in fixed point, so the bits agree.
+    hard::Rng rng(hard::seed_or(1408));
+    for (int n = 0; n < hard::scaled(30); ++n) {
+        const int w = rng.between(1, 50), h = rng.between(1, 50);
+        const Image scene = hard::random_scene(rng, w, h, rng.between(0, 35));
+        const std::vector<Light> lights = hard::random_lights(rng, scene, rng.between(1, 3));
+        RenderOptions no_prune = analytic(Engine::columns, 2);
+        no_prune.prune = false;
+        RenderStats s;
+        ASSERT_EQ(render(scene, lights, no_prune, &s).pixels(), render(scene, lights, analytic()).pixels())
+            << "scene " << n;
+        EXPECT_EQ(s.culled_by_radius, 0u);
+    }
+}
+
 TEST(AnalyticRender, WhollyLitPixelsMatchExactMode) {
     // A pixel with f = 1 receives exactly what exact visibility with precise
     // shading gives it; in a scene without obstacles that is every pixel.
