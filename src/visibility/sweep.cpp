@@ -321,7 +321,7 @@ private:
         CoverageSink::Half& h = cov_->half(line, i);
         h.f += f;  // two terms at most: the same sum in either order
         ++h.parts;
-        h.whole += whole ? 1 : 0;
+        h.whole = static_cast<std::uint8_t>(h.whole + (whole ? 1 : 0));
     }
 
     // The lit area of pixel j's part at step i: rules (a) and (b) of coverage.hpp.
@@ -516,7 +516,7 @@ VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation ligh
 CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Box targets, std::int64_t max_d2,
                            SweepCounts& counts) {
     const Box box = targets.intersect(obstacles.bounds());
-    CoverageMap map{.full = VisibilityMask(box), .partial = {}};
+    CoverageMap map{.full = VisibilityMask(box), .partial = {}, .row_start = {}};
     if (box.empty() || max_d2 < 0) return map;
     VisibilityMask columns(Box{box.y0, box.x0, box.y1, box.x1});
     // The light's own cell never blocks: its pixel sees the light everywhere.

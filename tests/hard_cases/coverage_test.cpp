@@ -419,7 +419,7 @@ TEST(AnalyticRender, EveryEngineAndThreadCountGivesTheSameBits) {
                             Run{Engine::columns, 3, 0}, Run{Engine::columns, 2, 5}}) {
             RenderStats s;
             const Image img = render(scene, lights, analytic(r.engine, r.threads, r.chunk), &s);
-            ASSERT_EQ(img.pixels(), base.pixels()) << "scene " << n << ", " << engine_name(r.engine) << " with "
+            ASSERT_TRUE(img == base) << "scene " << n << ", " << engine_name(r.engine) << " with "
                                                    << r.threads << " threads, chunk " << r.chunk;
             EXPECT_EQ(s.coverage_full, base_stats.coverage_full);
             EXPECT_EQ(s.coverage_partial, base_stats.coverage_partial);
@@ -440,7 +440,7 @@ TEST(AnalyticRender, WithoutPruningTheSameBits) {
         RenderOptions no_prune = analytic(Engine::columns, 2);
         no_prune.prune = false;
         RenderStats s;
-        ASSERT_EQ(render(scene, lights, no_prune, &s).pixels(), render(scene, lights, analytic()).pixels())
+        ASSERT_TRUE(render(scene, lights, no_prune, &s) == render(scene, lights, analytic()))
             << "scene " << n;
         EXPECT_EQ(s.culled_by_radius, 0u);
     }
@@ -455,7 +455,7 @@ TEST(AnalyticRender, WhollyLitPixelsMatchExactMode) {
     RenderStats s;
     const Image a = render(scene, lights, analytic(), &s);
     const Image e = render(scene, lights, quality_options(Quality::exact));
-    EXPECT_EQ(a.pixels(), e.pixels());
+    EXPECT_TRUE(a == e);
     EXPECT_EQ(s.coverage_partial, 0u);
     EXPECT_GT(s.coverage_full, 0u);
 }
