@@ -15,6 +15,7 @@
 #include "engines/spans.hpp"
 #include "falloff_steps.hpp"
 #include "visibility/exact.hpp"
+#include "visibility/pair_rule.hpp"
 #include "visibility/sweep.hpp"
 
 namespace raycaster::detail {
@@ -261,31 +262,22 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
     const auto* plan = static_cast<const CourseSetup*>(light_plan);
     if (!prune_) {
         // The reference path: every open pair decided by the rule.
-        const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
-        std::uint64_t steps = 0;
-        VisibilityCounts exact_counts;
+        const PairRule rule(obstacles_, from, visibility_);
+        VisibilityCounts counts;
+        std::uint64_t adjacent = 0;
         for_each_receiver(obstacles_, acc, box, from, std::numeric_limits<std::int64_t>::max(), false,
                           [](Color) { return false; }, stats, [&](int x, int y, std::int64_t d2, Color& sum) {
-            const PixelLocation to{x, y};
-            bool lit;
-            if (visibility_ == Visibility::exact) {
-                lit = exact_visible(obstacles_, from, to, exact_counts);
-            } else if (to.adjacent_to(from)) {
-                ++stats.adjacent;
-                lit = true;
-            } else {
-                ++stats.walks;
-                lit = course_visible(from, to, solid, &steps);
-            }
-            if (!lit) {
+            if (!rule.visible({x, y}, counts, adjacent)) {
                 ++stats.shadowed;
                 return;
             }
             ++stats.lit;
             sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
         });
-        stats.walks += exact_counts.traversals;
-        stats.steps = steps + exact_counts.steps;
+        stats.adjacent += adjacent;
+        stats.clear_boxes += counts.shortcuts;
+        stats.walks += counts.traversals;
+        stats.steps += counts.steps;
         add_counts(totals, stats);
         return;
     }

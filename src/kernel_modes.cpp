@@ -10,6 +10,7 @@
 #include "format.hpp"
 #include "raycaster/color.hpp"
 #include "raycaster/walk.hpp"
+#include "visibility/pair_rule.hpp"
 #include "visibility/coverage.hpp"
 #include "visibility/exact.hpp"
 #include "visibility/sweep.hpp"
@@ -21,28 +22,7 @@ namespace {
 // of running any visibility code when the scene has no obstacles.
 struct Unblocked {
     Unblocked(const ObstacleMap&, PixelLocation, Box, bool) {}
-    bool visible(PixelLocation, VisibilityCounts&) const { return true; }
-};
-
-// The reference path without pruning: every pair decided on its own by the rule
-// itself, the course walk or the exact traversal.
-class EveryPair {
-public:
-    EveryPair(const ObstacleMap& obstacles, PixelLocation light, Visibility visibility)
-        : obstacles_(obstacles), light_(light), visibility_(visibility) {}
-
-    bool visible(PixelLocation pixel, VisibilityCounts& counts) const {
-        if (visibility_ == Visibility::exact) return exact_visible(obstacles_, light_, pixel, counts);
-        if (pixel.adjacent_to(light_)) return true;
-        ++counts.traversals;
-        const auto solid = [this](int x, int y) { return obstacles_.solid(x, y); };
-        return course_visible(light_, pixel, solid, &counts.steps);
-    }
-
-private:
-    const ObstacleMap& obstacles_;
-    PixelLocation light_;
-    Visibility visibility_;
+    bool visible(PixelLocation, VisibilityCounts&, std::uint64_t&) const { return true; }
 };
 
 // Adding one light's share to a cell. Course shading truncates each light to 8 bits
@@ -377,7 +357,7 @@ void ModesKernel::light_cell(const PreparedLight& light, const LightSetup* setup
         return;
     }
     if (!options_.prune) {
-        light_point(light, p, EveryPair(obstacles_, from, options_.visibility), box, acc, stats);
+        light_point(light, p, PairRule(obstacles_, from, options_.visibility), box, acc, stats);
     } else if (shared && shared->lit) {
         accumulate_runs(*shared->lit, box, from, p.max_d2, acc, stats, add);
     } else {  // only this region's pixels
@@ -395,16 +375,18 @@ void ModesKernel::light_point(const PreparedLight& prepared, const LightPlan& p,
     const Light& light = prepared.light;
     const PixelLocation from = light.position;
     VisibilityCounts counts;
+    std::uint64_t adjacent = 0;
     const auto full = [](const Cell& c) { return saturated(c); };
     for_each_receiver(obstacles_, acc, box, from, p.max_d2, options_.prune, full, stats,
                       [&](int x, int y, std::int64_t d2, Cell& sum) {
-        if (!visibility.visible({x, y}, counts)) {
+        if (!visibility.visible({x, y}, counts, adjacent)) {
             ++stats.shadowed;
             return;
         }
         ++stats.lit;
         add_light(sum, light.color, std::exp(-static_cast<double>(d2) / light.strength));
     });
+    stats.adjacent += adjacent;
     stats.clear_boxes += counts.shortcuts;
     stats.walks += counts.traversals;
     stats.steps += counts.steps;
