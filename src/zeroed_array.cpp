@@ -37,10 +37,11 @@ public:
     // Room for every block the cache may hold, so that keep() never allocates.
     BlockCache() { blocks_.reserve(kMostKept / kHuge); }
 
-    // A cached block of exactly `length` bytes, or null.
+    // A cached block of exactly `length` bytes, the most recently kept one (its
+    // pages are the likeliest still in cache), or null.
     void* take(std::size_t length) {
         const std::lock_guard lock(mutex_);
-        for (std::size_t i = 0; i < blocks_.size(); ++i) {
+        for (std::size_t i = blocks_.size(); i-- > 0;) {
             if (blocks_[i].length != length) continue;
             void* p = blocks_[i].p;
             blocks_[i] = blocks_.back();

@@ -1,0 +1,95 @@
+// ZeroedArray (include/raycaster/zeroed_array.hpp): every array starts as zero
+// bytes, whether its block is fresh from the kernel, small from calloc, or reused
+// from the cache after another owner wrote all over it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+
+#include "raycaster/image.hpp"
+#include "raycaster/zeroed_array.hpp"
+
+namespace raycaster {
+namespace {
+
+using detail::ZeroedArray;
+
+bool all_zero(const ZeroedArray<std::uint8_t>& a) {
+    return std::all_of(a.data(), a.data() + a.size(), [](std::uint8_t b) { return b == 0; });
+}
+
+TEST(ZeroedArray, FreshArraysAreZero) {
+    // Below the huge-page threshold (calloc), at it (64 KiB), and several huge pages.
+    for (const std::size_t n : {std::size_t{1}, std::size_t{4096}, std::size_t{65535}, std::size_t{65536},
+                                std::size_t{3} << 20, (std::size_t{5} << 20) + 7}) {
+        const ZeroedArray<std::uint8_t> a(n);
+        ASSERT_EQ(a.size(), n);
+        EXPECT_TRUE(all_zero(a)) << n << " bytes";
+    }
+    const ZeroedArray<std::uint8_t> none;
+    EXPECT_TRUE(none.empty());
+    EXPECT_EQ(none.data(), nullptr);
+}
+
+TEST(ZeroedArray, AReusedBlockIsClearedAgain) {
+    // A 300 KB block rounds up to one 2 MiB huge page; freed, it is kept, and the
+    // next array of the same rounded length gets it back (the cache hands out the
+    // most recently kept block; the same address shows the reuse path ran)
+    // cleared, also when the new array is a different size.
+    const std::uint8_t* first = nullptr;
+    {
+        ZeroedArray<std::uint8_t> a(300'000);
+        std::memset(a.data(), 0xAB, a.size());
+        first = a.data();
+    }
+    ZeroedArray<std::uint8_t> b(1'500'000);
+    EXPECT_EQ(b.data(), first);
+    EXPECT_TRUE(all_zero(b));
+    std::memset(b.data(), 0xCD, b.size());
+    const std::uint8_t* second = b.data();
+    b = ZeroedArray<std::uint8_t>();  // frees it back to the cache
+    const ZeroedArray<std::uint8_t> c(200'000);
+    EXPECT_EQ(c.data(), second);
+    EXPECT_TRUE(all_zero(c));
+}
+
+TEST(ZeroedArray, ABlockWrittenByAnUninitialisedOwnerIsClearedForTheNext) {
+    // The encoder's buffers (allocate_uninitialized) reuse blocks without clearing
+    // them; the next zeroed array must still read zero.
+    void* raw = detail::allocate_uninitialized(400'000);
+    std::memset(raw, 0x5A, 400'000);
+    detail::free_zeroed(raw, 400'000);
+    const ZeroedArray<std::uint8_t> a(400'000);
+    EXPECT_EQ(static_cast<const void*>(a.data()), raw);
+    EXPECT_TRUE(all_zero(a));
+}
+
+TEST(ZeroedArray, CopiesAndMoves) {
+    ZeroedArray<std::uint32_t> a(100'000);
+    for (std::size_t i = 0; i < a.size(); ++i) a[i] = static_cast<std::uint32_t>(i * 7);
+    const ZeroedArray<std::uint32_t> copy(a);
+    ASSERT_EQ(copy.size(), a.size());
+    EXPECT_NE(copy.data(), a.data());
+    EXPECT_TRUE(std::equal(a.data(), a.data() + a.size(), copy.data()));
+    const std::uint32_t* storage = a.data();
+    const ZeroedArray<std::uint32_t> moved(std::move(a));
+    EXPECT_EQ(moved.data(), storage);
+    EXPECT_TRUE(a.empty());  // NOLINT(bugprone-use-after-move): a moved-from array is empty by contract
+    EXPECT_EQ(moved[99'999], 99'999u * 7);
+}
+
+TEST(ZeroedArray, ImagesStartBlackOrFilled) {
+    const Image black(300, 200);  // 180,000 bytes: a huge-page block
+    EXPECT_TRUE(std::all_of(black.pixels().begin(), black.pixels().end(), [](Color c) { return c == kBlack; }));
+    const Image grey(300, 200, Color{7, 8, 9});
+    EXPECT_TRUE(std::all_of(grey.pixels().begin(), grey.pixels().end(), [](Color c) { return c == Color{7, 8, 9}; }));
+    Image copy = grey;
+    EXPECT_TRUE(copy == grey);
+    copy.at(299, 199) = Color{7, 8, 10};
+    EXPECT_FALSE(copy == grey);
+    EXPECT_FALSE(Image(2, 3) == Image(3, 2));
+}
+
+}  // namespace
+}  // namespace raycaster
