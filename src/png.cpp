@@ -191,7 +191,7 @@ Image decode_png(std::span<const std::uint8_t> bytes, const std::string& source,
             }
             Color* out = dest.data() + y * header.width;
             for (std::size_t x = 0; x < header.width; ++x) {
-                out[x] = Color{row[4 * x], row[4 * x + 1], row[4 * x + 2]};
+                out[x] = Color{.r = row[4 * x], .g = row[4 * x + 1], .b = row[4 * x + 2]};
             }
         }
         return image;

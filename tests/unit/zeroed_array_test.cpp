@@ -82,11 +82,12 @@ TEST(ZeroedArray, CopiesAndMoves) {
 TEST(ZeroedArray, ImagesStartBlackOrFilled) {
     const Image black(300, 200);  // 180,000 bytes: a huge-page block
     EXPECT_TRUE(std::all_of(black.pixels().begin(), black.pixels().end(), [](Color c) { return c == kBlack; }));
-    const Image grey(300, 200, Color{7, 8, 9});
-    EXPECT_TRUE(std::all_of(grey.pixels().begin(), grey.pixels().end(), [](Color c) { return c == Color{7, 8, 9}; }));
+    const Color fill{.r = 7, .g = 8, .b = 9};
+    const Image grey(300, 200, fill);
+    EXPECT_TRUE(std::all_of(grey.pixels().begin(), grey.pixels().end(), [fill](Color c) { return c == fill; }));
     Image copy = grey;
     EXPECT_TRUE(copy == grey);
-    copy.at(299, 199) = Color{7, 8, 10};
+    copy.at(299, 199) = Color{.r = 7, .g = 8, .b = 10};
     EXPECT_FALSE(copy == grey);
     EXPECT_FALSE(Image(2, 3) == Image(3, 2));
 }
