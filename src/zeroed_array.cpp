@@ -83,7 +83,8 @@ namespace {
 
 void* allocate(std::size_t bytes, bool clear) {
     if (bytes < kHugeFrom) {
-        void* p = clear ? std::calloc(1, std::max<std::size_t>(bytes, 1)) : std::malloc(std::max<std::size_t>(bytes, 1));
+        const std::size_t n = std::max<std::size_t>(bytes, 1);
+        void* p = clear ? std::calloc(1, n) : std::malloc(n);
         if (!p) throw std::bad_alloc();
         return p;
     }

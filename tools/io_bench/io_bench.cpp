@@ -246,8 +246,10 @@ int encode(int reps, int max_level, const std::vector<std::string>& files) {
 int main(int argc, char** argv) {
     try {
         std::vector<std::string> args(argv + 1, argv + argc);
-        if (args.size() == 5 && args[0] == "tile") return tile(args[1], args[2], std::stoi(args[3]), std::stoi(args[4]));
-        if (args.size() == 5 && args[0] == "embed") return embed(args[1], args[2], std::stoi(args[3]), std::stoi(args[4]));
+        if (args.size() == 5 && (args[0] == "tile" || args[0] == "embed")) {
+            const auto make = args[0] == "tile" ? tile : embed;
+            return make(args[1], args[2], std::stoi(args[3]), std::stoi(args[4]));
+        }
         if (args.size() >= 2 && (args[0] == "decode" || args[0] == "encode")) {
             int reps = 5, max_level = 12;
             std::vector<std::string> files;
