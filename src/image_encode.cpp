@@ -18,7 +18,6 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
-#include <mutex>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -43,6 +42,7 @@ thread_local int t_png_level = kPngLevel;
 constexpr std::size_t kHeader = 16;  // keeps malloc's alignment
 
 void* stb_malloc(std::size_t size) noexcept {
+    if (size > SIZE_MAX - kHeader) return nullptr;
     try {
         auto* base = static_cast<unsigned char*>(allocate_uninitialized(size + kHeader));
         std::memcpy(base, &size, sizeof size);
@@ -71,10 +71,6 @@ void stb_free(void* p) noexcept {
 // stb_image_write's hook: a zlib stream of `data`, allocated with stb_malloc (stb
 // frees it with stb_free), or null when memory runs out.
 unsigned char* deflate_for_stb(const unsigned char* data, int size, int* out_size, int /*stb_level*/) {
-    // Process-wide in libdeflate 1.14; the pair is an ordinary malloc and free,
-    // so other users of libdeflate in the process are served as well as before.
-    static std::once_flag allocator_set;
-    std::call_once(allocator_set, [] { libdeflate_set_memory_allocator(stb_malloc, stb_free); });
     struct Free {
         void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
     };
@@ -126,6 +122,15 @@ namespace detail {
 
 // stb's filter setting, set once before main (encodes on any thread read it).
 [[maybe_unused]] const bool kPngFilterSet = (stbi_write_force_png_filter = kPngFilter, true);
+
+// libdeflate 1.14's allocator is process-wide: set once, before main (so before
+// any thread can call libdeflate), for every libdeflate object the process makes.
+// A program that links this library and also uses libdeflate itself gets these
+// blocks too (huge pages from 64 KiB up); it must not free, after this point, a
+// libdeflate object it allocated before it. (libdeflate 1.19 has per-compressor
+// allocators; Debian 12 ships 1.14.)
+[[maybe_unused]] const bool kDeflateAllocatorSet =
+    (libdeflate_set_memory_allocator(stb_malloc, stb_free), true);
 
 void set_png_filter_for_measurement(int filter) { stbi_write_force_png_filter = filter; }
 

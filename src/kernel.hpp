@@ -170,8 +170,9 @@ private:
 template <class Cell>
 class Buffer final : public LightBuffer {
 public:
-    // Zeroed cells without a pass over them: pages that no light reaches are never
-    // touched, so the box may be much larger than what is lit (zeroed_array.hpp).
+    // Zeroed cells without a pass over them: in a fresh block, pages that no light
+    // reaches are never touched, so the box may be much larger than what is lit (a
+    // reused block is cleared with a memset; zeroed_array.hpp).
     explicit Buffer(Box box)
         : LightBuffer(box), cells_(static_cast<std::size_t>(std::max<std::int64_t>(box.area(), 0))) {}
 

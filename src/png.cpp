@@ -150,8 +150,9 @@ Image decode_png(std::span<const std::uint8_t> bytes, const std::string& source,
 
     // The chunks are complete and their CRCs were checked above (or are skipped
     // on purpose in fuzzing builds), so libspng need not check them again.
-    // libspng decodes straight into the image's own buffer: no second copy of
-    // the pixels (at 8192 x 8192, 200 MB), and each page faulted in once.
+    // libspng decodes straight into the image's own buffer (8-bit RGBA through
+    // one row buffer, below): no second copy of the pixels (at 8192 x 8192,
+    // 200 MB), and each page faulted in once.
     const std::unique_ptr<spng_ctx, SpngFree> ctx(spng_ctx_new(0));
     if (!ctx) throw std::bad_alloc();
     if (const int e = spng_set_crc_action(ctx.get(), SPNG_CRC_USE, SPNG_CRC_USE)) {

@@ -44,8 +44,7 @@ public:
         for (std::size_t i = blocks_.size(); i-- > 0;) {
             if (blocks_[i].length != length) continue;
             void* p = blocks_[i].p;
-            blocks_[i] = blocks_.back();
-            blocks_.pop_back();
+            blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(i));  // keeps the others in order
             kept_ -= length;
             return p;
         }

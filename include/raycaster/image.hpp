@@ -8,6 +8,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "raycaster/color.hpp"
@@ -27,7 +28,8 @@ public:
                                         std::to_string(height) + " is negative");
         }
         // The storage starts black (zero bytes) without a pass over it: a large
-        // image's pages cost nothing until written (zeroed_array.hpp).
+        // image's fresh pages cost nothing until written (a reused block is
+        // cleared with a memset; zeroed_array.hpp).
         pixels_ = detail::ZeroedArray<Color>(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
         if (fill != kBlack) std::fill_n(pixels_.data(), pixels_.size(), fill);
     }
@@ -58,9 +60,22 @@ public:
     std::span<const Color> pixels() const { return pixels_.span(); }
     std::span<Color> pixels() { return pixels_.span(); }
 
+    // A moved-from image is empty (0 x 0).
+    Image(const Image&) = default;
+    Image& operator=(const Image&) = default;
+    Image(Image&& other) noexcept
+        : width_(std::exchange(other.width_, 0)), height_(std::exchange(other.height_, 0)),
+          pixels_(std::move(other.pixels_)) {}
+    Image& operator=(Image&& other) noexcept {
+        width_ = std::exchange(other.width_, 0);
+        height_ = std::exchange(other.height_, 0);
+        pixels_ = std::move(other.pixels_);
+        return *this;
+    }
+
     friend bool operator==(const Image& a, const Image& b) {
         static_assert(sizeof(Color) == 3);  // no padding: equal pixels are equal bytes
-        return a.width_ == b.width_ && a.height_ == b.height_ &&
+        return a.width_ == b.width_ && a.height_ == b.height_ && a.pixels_.size() == b.pixels_.size() &&
                (a.pixels_.empty() || std::memcmp(a.pixels_.data(), b.pixels_.data(), a.pixels_.size() * 3) == 0);
     }
 

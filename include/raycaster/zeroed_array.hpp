@@ -6,11 +6,16 @@
 // takes were a third of the whole process (issue 13). A large ZeroedArray comes
 // straight from the kernel's zero pages (mmap), so a page costs something only
 // when it is first written: a render pays for the pixels its lights reach, and the
-// rest of the image stays black without anyone writing it. Blocks of 256 KiB
+// rest of the image stays black without anyone writing it. Blocks of 64 KiB
 // and more are whole transparent huge pages (madvise): on this project's VM a
 // first write to a 4 KiB page costs 11 us and to a 2 MiB one 180 us, so a
 // buffer written whole (a decoded scene, the encoder's rows) takes one fault per
-// 2 MiB instead of 512. Small blocks come from calloc.
+// 2 MiB instead of 512. The price is residency: a touched huge page is 2 MiB
+// resident, however little of it is used (the benchmark's peaks stay within
+// their targets, docs/benchmark.md). Small blocks come from calloc. Freed large
+// blocks of up to 8 MiB are kept and reused (zeroed_array.cpp): a reused block is
+// cleared with a memset over its new owner's bytes, so there the cost is per byte,
+// not per page touched.
 #pragma once
 
 #include <algorithm>

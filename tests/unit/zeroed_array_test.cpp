@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 #include "raycaster/image.hpp"
 #include "raycaster/zeroed_array.hpp"
@@ -90,6 +91,13 @@ TEST(ZeroedArray, ImagesStartBlackOrFilled) {
     copy.at(299, 199) = Color{.r = 7, .g = 8, .b = 10};
     EXPECT_FALSE(copy == grey);
     EXPECT_FALSE(Image(2, 3) == Image(3, 2));
+    // A moved-from image is 0 x 0: equal to an empty image, not to its old size.
+    Image source(4, 4);
+    const Image taken = std::move(source);
+    EXPECT_EQ(taken.width(), 4);
+    EXPECT_EQ(source.width(), 0);   // NOLINT(bugprone-use-after-move): the moved-from state is the contract
+    EXPECT_TRUE(source == Image());  // NOLINT(bugprone-use-after-move)
+    EXPECT_FALSE(source == Image(4, 4));
 }
 
 }  // namespace
