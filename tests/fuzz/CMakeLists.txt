@@ -26,11 +26,12 @@ endif()
 
 set(RAYCASTER_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 
-add_executable(fuzz_png fuzz_png.cpp ${PROJECT_SOURCE_DIR}/src/png.cpp ${PROJECT_SOURCE_DIR}/src/image_encode.cpp)
+add_executable(fuzz_png fuzz_png.cpp ${PROJECT_SOURCE_DIR}/src/png.cpp ${PROJECT_SOURCE_DIR}/src/image_encode.cpp
+               ${PROJECT_SOURCE_DIR}/src/zeroed_array.cpp)
 target_include_directories(fuzz_png PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src ${STB_INCLUDE_DIRS})
 target_link_libraries(fuzz_png PRIVATE PkgConfig::SPNG PkgConfig::LIBDEFLATE)
 
-add_executable(fuzz_lights fuzz_lights.cpp ${PROJECT_SOURCE_DIR}/src/light.cpp)
+add_executable(fuzz_lights fuzz_lights.cpp ${PROJECT_SOURCE_DIR}/src/light.cpp ${PROJECT_SOURCE_DIR}/src/zeroed_array.cpp)
 target_include_directories(fuzz_lights PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(fuzz_lights PRIVATE nlohmann_json::nlohmann_json)
 
