@@ -487,16 +487,17 @@ void add_sweep_counts(RenderStats& stats, const SweepCounts& counts) {
     stats.steps += counts.walk_steps;
 }
 
-VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets,
-                                std::int64_t max_d2, SweepModel model, SweepCounts& counts) {
-    const Box box = targets.intersect(obstacles.bounds());
-    VisibilityMask lit(box);
-    if (box.empty() || max_d2 < 0) return lit;
+namespace {
+
+// The eight octant sweeps of `box` (non-empty) into `lit`, with `coverage` when
+// analytic coverage asks for it; the light's own pixel (no octant holds it) is
+// always reached, since its own cell never blocks.
+void sweep_octants(const ObstacleMap& obstacles, PixelLocation light, Box box, std::int64_t max_d2,
+                   SweepModel model, VisibilityMask& lit, SweepCounts& counts, CoverageSink* coverage = nullptr) {
     VisibilityMask columns(Box{box.y0, box.x0, box.y1, box.x1});
-    // The light's own pixel (no octant holds it) is always reached.
     if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) lit.set(light.x, light.y);
-    // Eight octants. The light's row belongs to the octants going down (sy = 1),
-    // its column to those going right (sx = 1), the diagonals to the x-major ones.
+    // The light's row belongs to the octants going down (sy = 1), its column to
+    // those going right (sx = 1), the diagonals to the x-major ones.
     for (int sy : {1, -1}) {
         for (int sx : {1, -1}) {
             for (bool transposed : {false, true}) {
@@ -505,11 +506,21 @@ VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation ligh
                                     .transposed = transposed,
                                     .owns_axis = transposed ? sx > 0 : sy > 0,
                                     .owns_diagonal = !transposed};
-                OctantSweep(obstacles, light, octant, model, max_d2, box, lit, columns, counts).run();
+                OctantSweep(obstacles, light, octant, model, max_d2, box, lit, columns, counts, coverage).run();
             }
         }
     }
     lit.merge_transposed(columns);
+}
+
+}  // namespace
+
+VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation light, Box targets,
+                                std::int64_t max_d2, SweepModel model, SweepCounts& counts) {
+    const Box box = targets.intersect(obstacles.bounds());
+    VisibilityMask lit(box);
+    if (box.empty() || max_d2 < 0) return lit;
+    sweep_octants(obstacles, light, box, max_d2, model, lit, counts);
     return lit;
 }
 
@@ -518,26 +529,8 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
     const Box box = targets.intersect(obstacles.bounds());
     CoverageMap map{.full = VisibilityMask(box), .partial = {}, .row_start = {}};
     if (box.empty() || max_d2 < 0) return map;
-    VisibilityMask columns(Box{box.y0, box.x0, box.y1, box.x1});
-    // The light's own cell never blocks: its pixel sees the light everywhere.
-    if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) {
-        map.full.set(light.x, light.y);
-    }
     CoverageSink sink(static_cast<std::size_t>(integer_sqrt(max_d2)));
-    for (int sy : {1, -1}) {
-        for (int sx : {1, -1}) {
-            for (bool transposed : {false, true}) {
-                const Octant octant{.sx = sx,
-                                    .sy = sy,
-                                    .transposed = transposed,
-                                    .owns_axis = transposed ? sx > 0 : sy > 0,
-                                    .owns_diagonal = !transposed};
-                OctantSweep(obstacles, light, octant, SweepModel::exact, max_d2, box, map.full, columns, counts, &sink)
-                    .run();
-            }
-        }
-    }
-    map.full.merge_transposed(columns);
+    sweep_octants(obstacles, light, box, max_d2, SweepModel::exact, map.full, counts, &sink);
     // A pixel where two octants meet is wholly lit when both halves are.
     static constexpr int kStep[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
     for (int line = 0; line < 8; ++line) {

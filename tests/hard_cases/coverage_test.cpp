@@ -413,10 +413,13 @@ TEST(AnalyticRender, EveryEngineAndThreadCountGivesTheSameBits) {
         EXPECT_EQ(base_stats.coverage_empty, base_stats.shadowed);
         struct Run {
             Engine engine;
-            int threads, chunk;
+            int threads = 1, chunk = 0;
         };
-        for (const Run r : {Run{Engine::lights, 2, 0}, Run{Engine::lights, 3, 0}, Run{Engine::columns, 2, 0},
-                            Run{Engine::columns, 3, 0}, Run{Engine::columns, 2, 5}}) {
+        for (const Run r : {Run{.engine = Engine::lights, .threads = 2, .chunk = 0},
+                            Run{.engine = Engine::lights, .threads = 3, .chunk = 0},
+                            Run{.engine = Engine::columns, .threads = 2, .chunk = 0},
+                            Run{.engine = Engine::columns, .threads = 3, .chunk = 0},
+                            Run{.engine = Engine::columns, .threads = 2, .chunk = 5}}) {
             RenderStats s;
             const Image img = render(scene, lights, analytic(r.engine, r.threads, r.chunk), &s);
             ASSERT_TRUE(img == base) << "scene " << n << ", " << engine_name(r.engine) << " with "

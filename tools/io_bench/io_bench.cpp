@@ -82,34 +82,33 @@ std::string base_name(const std::string& path) {
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-int tile(const std::string& in, const std::string& out, int w, int h) {
-    const Image src = read_png(in, std::int64_t{1} << 40);
-    std::vector<unsigned char> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const Color c = src.at(x % src.width(), y % src.height());
+// A W x H scene of `background` (RGB bytes) with pixel (x, y) = pixel(x, y) for
+// x < cover_w, y < cover_h, written by libstb with its defaults.
+template <class Pixel>
+void write_scene(const std::string& out, int w, int h, unsigned char background, int cover_w, int cover_h,
+                 Pixel&& pixel) {
+    std::vector<unsigned char> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, background);
+    for (int y = 0; y < cover_h; ++y)
+        for (int x = 0; x < cover_w; ++x) {
+            const Color c = pixel(x, y);
             unsigned char* p = &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x) * 3];
             p[0] = c.r, p[1] = c.g, p[2] = c.b;
         }
     std::string png;
     if (!io_bench::stb_default_png(rgb.data(), w, h, png)) throw std::runtime_error("libstb failed to encode");
     std::ofstream(out, std::ios::binary) << png;
+}
+
+int tile(const std::string& in, const std::string& out, int w, int h) {
+    const Image src = read_png(in, std::int64_t{1} << 40);
+    write_scene(out, w, h, 0, w, h, [&](int x, int y) { return src.at(x % src.width(), y % src.height()); });
     return 0;
 }
 
 int embed(const std::string& in, const std::string& out, int w, int h) {
     const Image src = read_png(in, std::int64_t{1} << 40);
     if (src.width() > w || src.height() > h) throw std::runtime_error(in + " does not fit in the new size");
-    std::vector<unsigned char> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 255);
-    for (int y = 0; y < src.height(); ++y)
-        for (int x = 0; x < src.width(); ++x) {
-            const Color c = src.at(x, y);
-            unsigned char* p = &rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x) * 3];
-            p[0] = c.r, p[1] = c.g, p[2] = c.b;
-        }
-    std::string png;
-    if (!io_bench::stb_default_png(rgb.data(), w, h, png)) throw std::runtime_error("libstb failed to encode");
-    std::ofstream(out, std::ios::binary) << png;
+    write_scene(out, w, h, 255, src.width(), src.height(), [&](int x, int y) { return src.at(x, y); });
     return 0;
 }
 
