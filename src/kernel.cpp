@@ -1,12 +1,17 @@
 #include "kernel.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) || defined(__i386__)
+#include <tmmintrin.h>  // SSSE3, used where the CPU has it (mark_solid)
 #endif
 
 #include "raycaster/color.hpp"
@@ -23,7 +28,7 @@ namespace raycaster::detail {
 ObstacleMap::ObstacleMap(const Image& scene) : width_(scene.width()), height_(scene.height()) {
     allocate();
     mark_solid(scene, bounds());
-    build_bits(bounds());
+    build_columns(bounds());
     build_summed_area();
 }
 
@@ -37,57 +42,102 @@ ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active)
         mark_solid(scene, run);
         marked = marked.unite(run);
     });
-    build_bits(marked);
+    build_columns(marked);
 }
 
 void ObstacleMap::allocate() {
-    flags_ = ZeroedArray<std::uint8_t>(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_));
     row_words_ = (static_cast<std::size_t>(width_) + 63) / 64;
     column_words_ = (static_cast<std::size_t>(height_) + 63) / 64;
     row_bits_ = ZeroedArray<std::uint64_t>(row_words_ * static_cast<std::size_t>(height_));
     column_bits_ = ZeroedArray<std::uint64_t>(column_words_ * static_cast<std::size_t>(width_));
 }
 
-void ObstacleMap::mark_solid(const Image& scene, Box run) {
-    for (int y = run.y0; y < run.y1; ++y) {
-        const Color* px = scene.pixels().data() + index(run.x0, y);
-        std::uint8_t* f = flags_.data() + index(run.x0, y);
-        const int n = run.x1 - run.x0;
-        std::uint64_t count = 0;
-        for (int i = 0; i < n; ++i) {
-            const std::uint8_t s = is_obstacle(px[i]) ? kSolid : 0;
-            f[i] = s;
-            count += s;
-        }
-        count_ += count;
-    }
+namespace {
+
+// Rule 1 bounds the sum of a pixel's channels: a pixel is solid when r + g + b is
+// at most this (taken from is_obstacle itself, so that the two cannot disagree:
+// the largest single channel that is solid on its own); -1 when nothing is.
+constexpr int largest_solid_sum() {
+    int c = 255;
+    while (c >= 0 && !is_obstacle(Color{.r = static_cast<std::uint8_t>(c)})) --c;
+    return c;
 }
 
-void ObstacleMap::build_bits(Box area) {
-    if (area.empty() || count_ == 0) return;
-    // Rows: the flags of `area` packed 16 at a time (cells outside the marked runs
-    // are 0), then the columns as the 64 x 64 blocks of the rows, transposed.
-    for (int y = area.y0; y < area.y1; ++y) {
-        const std::uint8_t* f = flags_.data() + index(0, y);
-        std::uint64_t* bits = row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
-        const auto set16 = [bits](int x, std::uint64_t mask) {  // bits x..x + 15 from mask
-            const auto w = static_cast<std::size_t>(x) >> 6;
-            const int off = x & 63;
-            bits[w] |= mask << off;
-            if (off > 48) bits[w + 1] |= mask >> (64 - off);
-        };
-        int x = area.x0;
-#ifdef __SSE2__
-        for (; x + 16 <= area.x1; x += 16) {
-            const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(f + x));
-            const int mask = _mm_movemask_epi8(_mm_cmpgt_epi8(v, _mm_setzero_si128()));
-            if (mask != 0) set16(x, static_cast<std::uint64_t>(mask));
-        }
+#if defined(__x86_64__) || defined(__i386__)
+// The solid bits of the 16 pixels at px (48 bytes), bit k for pixel k: the three
+// channels gathered into a vector each (SSSE3's byte shuffle), summed with
+// saturation (a sum that saturates is far above the bound) and compared with it.
+__attribute__((target("ssse3"))) std::uint32_t solid16(const Color* px) {
+    const auto* p = reinterpret_cast<const __m128i*>(px);
+    const __m128i v0 = _mm_loadu_si128(p), v1 = _mm_loadu_si128(p + 1), v2 = _mm_loadu_si128(p + 2);
+    constexpr char z = -1;  // a shuffle index that yields 0
+    // Channel c of pixel k is byte 3k + c of the 48: each channel's bytes from the
+    // three vectors (no lambda: it would not inherit the target).
+    const __m128i r = _mm_or_si128(
+        _mm_or_si128(_mm_shuffle_epi8(v0, _mm_setr_epi8(0, 3, 6, 9, 12, 15, z, z, z, z, z, z, z, z, z, z)),
+                     _mm_shuffle_epi8(v1, _mm_setr_epi8(z, z, z, z, z, z, 2, 5, 8, 11, 14, z, z, z, z, z))),
+        _mm_shuffle_epi8(v2, _mm_setr_epi8(z, z, z, z, z, z, z, z, z, z, z, 1, 4, 7, 10, 13)));
+    const __m128i g = _mm_or_si128(
+        _mm_or_si128(_mm_shuffle_epi8(v0, _mm_setr_epi8(1, 4, 7, 10, 13, z, z, z, z, z, z, z, z, z, z, z)),
+                     _mm_shuffle_epi8(v1, _mm_setr_epi8(z, z, z, z, z, 0, 3, 6, 9, 12, 15, z, z, z, z, z))),
+        _mm_shuffle_epi8(v2, _mm_setr_epi8(z, z, z, z, z, z, z, z, z, z, z, 2, 5, 8, 11, 14)));
+    const __m128i b = _mm_or_si128(
+        _mm_or_si128(_mm_shuffle_epi8(v0, _mm_setr_epi8(2, 5, 8, 11, 14, z, z, z, z, z, z, z, z, z, z, z)),
+                     _mm_shuffle_epi8(v1, _mm_setr_epi8(z, z, z, z, z, 1, 4, 7, 10, 13, z, z, z, z, z, z))),
+        _mm_shuffle_epi8(v2, _mm_setr_epi8(z, z, z, z, z, z, z, z, z, z, 0, 3, 6, 9, 12, 15)));
+    const __m128i sum = _mm_adds_epu8(_mm_adds_epu8(r, g), b);
+    const __m128i bound = _mm_set1_epi8(static_cast<char>(largest_solid_sum()));
+    // sum <= bound exactly where min(sum, bound) == sum.
+    return static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(sum, bound), sum)));
+}
+
 #endif
-        for (; x < area.x1; ++x) {
-            if (f[x] & kSolid) bits[static_cast<std::size_t>(x) >> 6] |= std::uint64_t{1} << (x & 63);
+
+}  // namespace
+
+bool ObstacleMap::vectorised() {
+#if defined(__x86_64__) || defined(__i386__)
+    static const bool yes = largest_solid_sum() >= 0 && __builtin_cpu_supports("ssse3");
+    return yes;
+#else
+    return false;
+#endif
+}
+
+void ObstacleMap::mark_solid(const Image& scene, Box run) {
+    static_assert(sizeof(Color) == 3, "Color is three packed bytes");
+    const std::size_t w = static_cast<std::size_t>(width_);
+    const bool wide = vectorised();
+    std::uint64_t count = 0;
+    for (int y = run.y0; y < run.y1; ++y) {
+        const Color* px = scene.pixels().data() + static_cast<std::size_t>(y) * w;
+        std::uint64_t* bits = row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
+        // A word of bits at a time, without a branch per pixel (dense scenes mix
+        // solid and open cells unpredictably).
+        for (int x = run.x0; x < run.x1;) {
+            const int end = std::min(run.x1, (x | 63) + 1);  // the end of x's word
+            std::uint64_t word = 0;
+            while (x < end) {
+#if defined(__x86_64__) || defined(__i386__)
+                if (wide && (x & 15) == 0 && x + 16 <= end) {
+                    word |= std::uint64_t{solid16(px + x)} << (x & 63);
+                    x += 16;
+                    continue;
+                }
+#endif
+                word |= std::uint64_t{is_obstacle(px[x])} << (x & 63);
+                ++x;
+            }
+            bits[static_cast<std::size_t>(end - 1) >> 6] |= word;
+            count += static_cast<std::uint64_t>(std::popcount(word));
         }
     }
+    count_ += count;
+}
+
+void ObstacleMap::build_columns(Box area) {
+    if (area.empty() || count_ == 0) return;
+    // The columns as the 64 x 64 blocks of the rows, transposed.
     std::uint64_t block[64];
     const auto by0 = static_cast<std::size_t>(area.y0) / 64, by1 = (static_cast<std::size_t>(area.y1) + 63) / 64;
     const auto bx0 = static_cast<std::size_t>(area.x0) / 64, bx1 = (static_cast<std::size_t>(area.x1) + 63) / 64;
@@ -114,11 +164,11 @@ void ObstacleMap::build_summed_area() {
     table_ = ZeroedArray<std::uint32_t>((w + 1) * (static_cast<std::size_t>(height_) + 1));
     for (int y = 0; y < height_; ++y) {
         std::uint32_t row = 0;
-        const std::uint8_t* f = flags_.data() + static_cast<std::size_t>(y) * w;
+        const std::uint64_t* bits = row_bits(y);
         const std::uint32_t* above = &table_[static_cast<std::size_t>(y) * (w + 1)];
         std::uint32_t* here = &table_[static_cast<std::size_t>(y + 1) * (w + 1)];
         for (std::size_t x = 0; x < w; ++x) {
-            row += f[x] & kSolid;
+            row += static_cast<std::uint32_t>((bits[x >> 6] >> (x & 63)) & 1u);
             here[x + 1] = above[x + 1] + row;
         }
     }
@@ -131,10 +181,9 @@ bool ObstacleMap::clear(Box box) const {
         return sum_at(b.x1, b.y1) - sum_at(b.x0, b.y1) - sum_at(b.x1, b.y0) + sum_at(b.x0, b.y0) == 0;
     }
     for (int y = b.y0; y < b.y1; ++y) {
-        const std::uint8_t* f = flags_.data() + index(b.x0, y);
-        for (int x = 0; x < b.x1 - b.x0; ++x) {
-            if (f[x] & kSolid) return false;
-        }
+        bool any = false;
+        for_each_solid_in_row(y, b.x0, b.x1 - 1, [&](int) { any = true; });
+        if (any) return false;
     }
     return true;
 }
@@ -170,7 +219,9 @@ PreparedLight prepare_light(const Light& light, Box image) {
 
 using CourseBuffer = Buffer<Color>;
 
-std::unique_ptr<LightBuffer> CourseKernel::make_buffer(Box box) const { return std::make_unique<CourseBuffer>(box); }
+std::unique_ptr<LightBuffer> CourseKernel::make_buffer(Box box, Image& out) const {
+    return std::make_unique<CourseBuffer>(box, out.pixels().data(), out.width());
+}
 
 Box CourseKernel::reach(const PreparedLight& light) const { return prune_ ? light.reach : obstacles_.bounds(); }
 
@@ -318,40 +369,44 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
     add_counts(totals, stats);
 }
 
-namespace {
-
-// Rule 4 for every pair (illumination, scene value), indexed by i * 256 + s: built
-// with shade_channel itself, so a lookup is the rule, bit for bit.
-const std::uint8_t* shade_table() {
-    static const std::vector<std::uint8_t> table = [] {
-        std::vector<std::uint8_t> t(256 * 256);
-        for (int i = 0; i < 256; ++i)
-            for (int s = 0; s < 256; ++s)
-                t[static_cast<std::size_t>(i * 256 + s)] =
-                    shade_channel(static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(s));
-        return t;
-    }();
-    return table.data();
+// shade_channel(i, s) is floor(i * s / 255) for every pair of bytes (color_test
+// checks all 65536 against the float rule), and for x = i * s <= 65025,
+// floor(x / 255) = (x + (x >> 8) + 1) >> 8, which SSE2 does for eight channels at
+// once in 16-bit lanes (x + (x >> 8) + 1 <= 65280 does not overflow them).
+void shade_channels(std::uint8_t* light, const std::uint8_t* scene, std::size_t n) {
+    std::size_t k = 0;
+#ifdef __SSE2__
+    const __m128i zero = _mm_setzero_si128(), one = _mm_set1_epi16(1);
+    const auto by_255 = [&](__m128i x) {
+        return _mm_srli_epi16(_mm_add_epi16(_mm_add_epi16(x, _mm_srli_epi16(x, 8)), one), 8);
+    };
+    for (; k + 16 <= n; k += 16) {
+        const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(light + k));
+        const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(scene + k));
+        const __m128i lo = _mm_mullo_epi16(_mm_unpacklo_epi8(i, zero), _mm_unpacklo_epi8(s, zero));
+        const __m128i hi = _mm_mullo_epi16(_mm_unpackhi_epi8(i, zero), _mm_unpackhi_epi8(s, zero));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(light + k), _mm_packus_epi16(by_255(lo), by_255(hi)));
+    }
+#endif
+    for (; k < n; ++k) light[k] = shade_channel(light[k], scene[k]);
 }
 
-}  // namespace
-
 void CourseKernel::shade(const LightBuffer& buffer, Box region, Image& out) const {
-    const auto& acc = static_cast<const CourseBuffer&>(buffer);
-    const std::uint8_t* table = shade_table();
+    // The buffer is `out` itself (make_buffer): each pixel's light becomes its colour.
+    (void)buffer;
+    static_assert(sizeof(Color) == 3, "Color is three packed bytes");
     if (region.empty()) return;
-    const int n = region.x1 - region.x0;
-    for (int y = region.y0; y < region.y1; ++y) {  // by row pointers: index [k] is pixel (x0 + k, y)
-        const std::uint8_t* flags = obstacles_.row(y) + region.x0;
-        const Color* light = &acc.at(region.x0, y);
-        const Color* scene = &scene_.pixels()[static_cast<std::size_t>(y) * static_cast<std::size_t>(scene_.width()) +
-                                              static_cast<std::size_t>(region.x0)];
-        Color* shaded = &out.at(region.x0, y);
-        for (int k = 0; k < n; ++k) {
-            const Color i = light[k], s = scene[k];
-            const Color lit{table[i.r * 256 + s.r], table[i.g * 256 + s.g], table[i.b * 256 + s.b]};
-            shaded[k] = ObstacleMap::is_solid_flag(flags[k]) ? kBlack : lit;
-        }
+    const auto n = static_cast<std::size_t>(region.x1 - region.x0);
+    for (int y = region.y0; y < region.y1; ++y) {
+        Color* light = &out.at(region.x0, y);
+        const Color* scene = scene_.pixels().data() +
+                             static_cast<std::size_t>(y) * static_cast<std::size_t>(scene_.width()) +
+                             static_cast<std::size_t>(region.x0);
+        shade_channels(reinterpret_cast<std::uint8_t*>(light), reinterpret_cast<const std::uint8_t*>(scene), 3 * n);
+        // The sweep may have lit solid pixels (sweep.hpp): they are black.
+        obstacles_.for_each_solid_run(y, region.x0, region.x1, [&](int a, int b) {
+            std::memset(static_cast<void*>(&out.at(a, y)), 0, 3 * static_cast<std::size_t>(b - a));
+        });
     }
 }
 

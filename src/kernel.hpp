@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "bits.hpp"
 #include "raycaster/image.hpp"
 #include "raycaster/light.hpp"
 #include "raycaster/render.hpp"
@@ -43,16 +44,16 @@ struct Box {
     }
 };
 
-// The scene's obstacles, looked up by the kernels: a solid mask as bytes, the same
-// as bits in rows and in columns (so that a scan for the next solid cell along a
-// row or a column reads 64 cells a word), and optionally a summed-area table, so
-// that "is there any obstacle in this box" costs four reads.
+// The scene's obstacles, looked up by the kernels: solid cells as bits in rows and
+// in columns (so that a scan for the next solid cell along a row or a column reads
+// 64 cells a word), and optionally a summed-area table, so that "is there any
+// obstacle in this box" costs four reads.
 class ObstacleMap {
 public:
-    // Masks and the summed-area table (4 bytes per pixel) over the whole image.
+    // Bits and the summed-area table (4 bytes per pixel) over the whole image.
     explicit ObstacleMap(const Image& scene);
 
-    // Masks only, and only near `active`, so the cost follows the lights' reach:
+    // Bits only, and only near `active`, so the cost follows the lights' reach:
     // they hold within the active boxes grown by two pixels. Farther out cells read
     // as open and any() does not count them, so callers must not ask there.
     ObstacleMap(const Image& scene, const std::vector<Box>& active);
@@ -63,12 +64,16 @@ public:
 
     // Cells outside the image are open (the walk never needs them; see walk.hpp).
     bool solid(int x, int y) const {
-        return x >= 0 && y >= 0 && x < width_ && y < height_ && (flags_[index(x, y)] & kSolid) != 0;
+        return x >= 0 && y >= 0 && x < width_ && y < height_ && solid_unchecked(x, y);
     }
-    bool solid_unchecked(int x, int y) const { return (flags_[index(x, y)] & kSolid) != 0; }
-    // Row y's flags, indexed by x (0 <= y < height), and the solid bit of a flag.
-    const std::uint8_t* row(int y) const { return flags_.data() + index(0, y); }
-    static constexpr bool is_solid_flag(std::uint8_t flags) { return (flags & kSolid) != 0; }
+    bool solid_unchecked(int x, int y) const {
+        const std::uint64_t word = row_bits(y)[static_cast<std::size_t>(x) >> 6];
+        return ((word >> (x & 63)) & 1u) != 0;
+    }
+    // Row y's bits (0 <= y < height): bit x & 63 of word x >> 6 is cell (x, y).
+    const std::uint64_t* row_bits(int y) const {
+        return row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
+    }
 
     // Calls fn(x) for each solid cell (x, y) with x0 <= x <= x1, in increasing x;
     // cells outside the image are open.
@@ -77,6 +82,12 @@ public:
         if (y < 0 || y >= height_) return;
         scan(row_bits_, row_words_, y, std::max(x0, 0), std::min(x1, width_ - 1), fn);
     }
+    // Calls fn(a, b) for each run [a, b) of solid cells of row y within [x0, x1),
+    // left to right (0 <= y < height, 0 <= x0, x1 <= width).
+    template <class Fn>
+    void for_each_solid_run(int y, int x0, int x1, Fn&& fn) const {
+        for_each_set_run(row_bits(y), x0, x1, fn);
+    }
     // Calls fn(y) for each solid cell (x, y) with y0 <= y <= y1, in increasing y.
     template <class Fn>
     void for_each_solid_in_column(int x, int y0, int y1, Fn&& fn) const {
@@ -84,15 +95,16 @@ public:
         scan(column_bits_, column_words_, x, std::max(y0, 0), std::min(y1, height_ - 1), fn);
     }
 
+    // Whether the bits are found sixteen pixels at a time (SSSE3, where the CPU has
+    // it) rather than one by one; both give the same bits.
+    static bool vectorised();
+
     // True when no obstacle lies in `box` clipped to the image: O(1) with the
     // summed-area table, O(area) without.
     bool clear(Box box) const;
     bool any() const { return count_ > 0; }
 
 private:
-    std::size_t index(int x, int y) const {
-        return static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x);
-    }
     std::uint32_t sum_at(int x, int y) const {  // obstacles in [0, x) x [0, y)
         return table_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_ + 1) +
                       static_cast<std::size_t>(x)];
@@ -119,14 +131,12 @@ private:
     int width_;
     int height_;
     void allocate();
-    void mark_solid(const Image& scene, Box run);
-    void build_bits(Box area);  // row and column bits from the flags of `area`
+    void mark_solid(const Image& scene, Box run);  // the row bits of `run`
+    void build_columns(Box area);  // the column bits of `area` from its row bits
     void build_summed_area();
 
     std::uint64_t count_ = 0;
-    static constexpr std::uint8_t kSolid = 1;
     // Zeroed storage (zeroed_array.hpp): with active boxes only their pages are written.
-    ZeroedArray<std::uint8_t> flags_;  // kSolid per pixel
     std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
     ZeroedArray<std::uint64_t> row_bits_;     // bit x of row y: (x, y) is solid
     ZeroedArray<std::uint64_t> column_bits_;  // bit y of column x: (x, y) is solid
@@ -170,17 +180,35 @@ private:
 template <class Cell>
 class Buffer final : public LightBuffer {
 public:
-    // Zeroed cells without a pass over them: in a fresh block, pages that no light
-    // reaches are never touched, so the box may be much larger than what is lit (a
-    // reused block is cleared with a memset; zeroed_array.hpp).
+    // Zeroed cells of its own without a pass over them: in a fresh block, pages that
+    // no light reaches are never touched, so the box may be much larger than what is
+    // lit (a reused block is cleared with a memset; zeroed_array.hpp).
     explicit Buffer(Box box)
-        : LightBuffer(box), cells_(static_cast<std::size_t>(std::max<std::int64_t>(box.area(), 0))) {}
+        : LightBuffer(box),
+          cells_(static_cast<std::size_t>(std::max<std::int64_t>(box.area(), 0))),
+          origin_(cells_.data()),
+          stride_(static_cast<std::size_t>(std::max(box.x1 - box.x0, 0))) {}
 
-    Cell& at(int x, int y) { return cells_[offset(x, y)]; }
-    const Cell& at(int x, int y) const { return cells_[offset(x, y)]; }
+    // The cells of `box` inside `image`, whose rows are `image_width` cells long and
+    // which must be zero in the box: the light is summed where it will be shaded.
+    Buffer(Box box, Cell* image, int image_width)
+        : LightBuffer(box),
+          origin_(box.empty() ? image
+                              : image + static_cast<std::size_t>(box.y0) * static_cast<std::size_t>(image_width) +
+                                    static_cast<std::size_t>(box.x0)),
+          stride_(static_cast<std::size_t>(image_width)) {}
+
+    Cell& at(int x, int y) { return origin_[index(x, y)]; }
+    const Cell& at(int x, int y) const { return origin_[index(x, y)]; }
 
 private:
-    ZeroedArray<Cell> cells_;
+    std::size_t index(int x, int y) const {
+        return static_cast<std::size_t>(y - box().y0) * stride_ + static_cast<std::size_t>(x - box().x0);
+    }
+
+    ZeroedArray<Cell> cells_;  // empty for a view
+    Cell* origin_;             // cell (box.x0, box.y0)
+    std::size_t stride_;       // cells from one row to the next
 };
 
 // Work for one light that does not depend on the region being lit (its visibility
@@ -198,8 +226,10 @@ class Kernel {
 public:
     virtual ~Kernel() = default;
 
-    // A zeroed buffer covering `box`.
-    virtual std::unique_ptr<LightBuffer> make_buffer(Box box) const = 0;
+    // A zeroed buffer covering `box`, to be shaded into `out` (whose pixels in `box`
+    // are black): a kernel whose cells are pixels may sum into `out` itself and
+    // shade it in place.
+    virtual std::unique_ptr<LightBuffer> make_buffer(Box box, Image& out) const = 0;
     // The pixels `light` can affect (its reach, or the whole image when not pruning).
     virtual Box reach(const PreparedLight& light) const = 0;
     // Adds what `light` gives to the pixels of `region` (inside buf's box) into buf.
@@ -232,7 +262,9 @@ public:
                  Visibility visibility = Visibility::course)
         : scene_(scene), obstacles_(obstacles), prune_(prune), visibility_(visibility) {}
 
-    std::unique_ptr<LightBuffer> make_buffer(Box box) const override;
+    // Sums straight into `out`'s pixels (a pixel's 8-bit light and its colour are
+    // both three bytes); shade() then works in place.
+    std::unique_ptr<LightBuffer> make_buffer(Box box, Image& out) const override;
     Box reach(const PreparedLight& light) const override;
     void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;
@@ -284,10 +316,10 @@ void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box,
         const auto [x0, x1] = row_within(box, from, max_d2, y);
         culled += static_cast<std::uint64_t>(width - (x1 - x0));
         if (x0 >= x1) continue;
-        const std::uint8_t* flags = obstacles.row(y);
+        const std::uint64_t* bits = obstacles.row_bits(y);
         Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)
         for (int x = x0; x < x1; ++x) {
-            if (ObstacleMap::is_solid_flag(flags[x])) {
+            if (((bits[static_cast<std::size_t>(x) >> 6] >> (x & 63)) & 1u) != 0) {
                 ++solid;
                 continue;
             }
@@ -304,6 +336,10 @@ void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box,
     stats.saturated += saturated;
     stats.culled_by_radius += culled;
 }
+
+// Rule 4 in place: light[k] = shade_channel(light[k], scene[k]) for k < n, the
+// channels of a row of pixels (sixteen at a time where SSE2 is there).
+void shade_channels(std::uint8_t* light, const std::uint8_t* scene, std::size_t n);
 
 // Adds b's counters into a (the timings and thread count are left alone).
 void add_counts(RenderStats& a, const RenderStats& b);

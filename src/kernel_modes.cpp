@@ -244,7 +244,7 @@ LightPlan ModesKernel::light_plan(const PreparedLight& prepared) const {
     return p;
 }
 
-std::unique_ptr<LightBuffer> ModesKernel::make_buffer(Box box) const {
+std::unique_ptr<LightBuffer> ModesKernel::make_buffer(Box box, Image&) const {
     if (options_.shading == Shading::precise) return std::make_unique<Buffer<FixedColor>>(box);
     return std::make_unique<Buffer<Color>>(box);
 }

@@ -98,7 +98,9 @@ public:
     // `scene` and `obstacles` outlive the kernel.
     ModesKernel(const Image& scene, const ObstacleMap& obstacles, const RenderOptions& options);
 
-    std::unique_ptr<LightBuffer> make_buffer(Box box) const override;
+    // Buffers of their own: the sums are wider than a pixel (precise) or shaded
+    // per pixel.
+    std::unique_ptr<LightBuffer> make_buffer(Box box, Image& out) const override;
     Box reach(const PreparedLight& light) const override;
     void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
     // The per-light work shared by every region: the plan, the sample pattern, and

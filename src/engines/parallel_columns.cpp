@@ -46,7 +46,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
         return Box{static_cast<int>(r.begin), 0, static_cast<int>(r.end), job.image.y1}.intersect(reached);
     };
     std::vector<std::unique_ptr<LightBuffer>> buffers(piece_count);
-    for (std::size_t p = 0; p < piece_count; ++p) buffers[p] = job.kernel.make_buffer(piece_box(p));
+    for (std::size_t p = 0; p < piece_count; ++p) buffers[p] = job.kernel.make_buffer(piece_box(p), out);
     // Each light's region-independent setup (its sweep's mask) is built once, by the
     // first block that needs it, and shared: block t visits the lights starting
     // at its own offset, so the blocks sweep different lights at the same time.

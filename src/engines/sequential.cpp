@@ -9,7 +9,8 @@ Image run_sequential(const RenderJob& job, RenderStats& stats) {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     const std::vector<Box> boxes = reaches(job);
-    const auto buffer = job.kernel.make_buffer(reached_box(boxes));
+    Image out(job.image.x1, job.image.y1);
+    const auto buffer = job.kernel.make_buffer(reached_box(boxes), out);
     // Progress: each light one piece, the shading pass the last.
     const double pieces = static_cast<double>(job.lights.size() + 1);
     double done = 0;
@@ -18,7 +19,6 @@ Image run_sequential(const RenderJob& job, RenderStats& stats) {
         if (job.progress) job.progress(++done / pieces);
     }
     const auto t1 = clock::now();
-    Image out(job.image.x1, job.image.y1);
     shade_reached(job, *buffer, boxes, job.image, out);
     if (job.progress) job.progress(1.0);
     const auto t2 = clock::now();

@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bits.hpp"
 #include "kernel.hpp"
 #include "raycaster/light.hpp"
 
@@ -120,27 +121,7 @@ void VisibilityMask::for_each_run(int y, int from, int to, Fn&& fn) const {
     const int hi = std::min(to, box_.x1) - box_.x0;
     if (lo >= hi || y < box_.y0 || y >= box_.y1) return;
     const std::uint64_t* row = words_.data() + static_cast<std::size_t>(y - box_.y0) * (row_bits_ >> 6);
-    int x = lo;
-    while (x < hi) {
-        // The next set bit at or after x.
-        std::size_t w = static_cast<std::size_t>(x) >> 6;
-        std::uint64_t bits = row[w] & (~std::uint64_t{0} << (x & 63));
-        while (bits == 0) {
-            if (static_cast<int>((++w) << 6) >= hi) return;
-            bits = row[w];
-        }
-        const int start = static_cast<int>(w << 6) + __builtin_ctzll(bits);
-        if (start >= hi) return;
-        // The next clear bit after start.
-        bits = ~row[w] & (~std::uint64_t{0} << (start & 63));
-        while (bits == 0) {
-            if (static_cast<int>((++w) << 6) >= hi) break;
-            bits = ~row[w];
-        }
-        const int end = bits == 0 ? hi : std::min(hi, static_cast<int>(w << 6) + __builtin_ctzll(bits));
-        fn(box_.x0 + start, box_.x0 + end);
-        x = end;
-    }
+    for_each_set_run(row, lo, hi, [&](int a, int b) { fn(box_.x0 + a, box_.x0 + b); });
 }
 
 }  // namespace raycaster::detail

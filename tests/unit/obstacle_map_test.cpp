@@ -1,0 +1,148 @@
+// The obstacle map's bits (src/kernel.hpp) against rule 1 pixel by pixel, and the
+// kernel's in-place shading against rule 4 channel by channel: both are the rules
+// computed sixteen at a time, so each is checked against the rule's own function
+// on every input that could tell them apart.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "kernel.hpp"
+#include "raycaster/color.hpp"
+#include "raycaster/image.hpp"
+
+namespace raycaster {
+namespace {
+
+using detail::Box;
+using detail::ObstacleMap;
+
+// A scene whose channels are mostly near rule 1's threshold (sums 0..14, so that
+// every bit is a real decision), with some bright pixels among them.
+Image near_threshold_scene(int width, int height, std::mt19937& rng) {
+    Image scene(width, height);
+    std::uniform_int_distribution<int> small(0, 5), kind(0, 3), any(0, 255);
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            const auto pick = [&] { return static_cast<std::uint8_t>(kind(rng) == 0 ? any(rng) : small(rng)); };
+            scene.at(x, y) = Color{.r = pick(), .g = pick(), .b = pick()};
+        }
+    }
+    return scene;
+}
+
+TEST(ObstacleMap, BitsAreRuleOneAtEveryPixel) {
+    // Widths around the 16-pixel blocks and 64-bit words, so that the vector path,
+    // the pixel-by-pixel head and tail, and words split between them all run.
+    std::mt19937 rng(20261217);
+    for (const int width : {1, 5, 15, 16, 17, 47, 63, 64, 65, 100, 129, 200}) {
+        const int height = 1 + width % 7;
+        const Image scene = near_threshold_scene(width, height, rng);
+        const ObstacleMap map(scene);
+        std::uint64_t solid = 0;
+        for (int y = 0; y < height; ++y) {
+            for (int x = 0; x < width; ++x) {
+                ASSERT_EQ(map.solid(x, y), is_obstacle(scene.at(x, y))) << "width " << width << " at " << x << ", " << y;
+                solid += is_obstacle(scene.at(x, y)) ? 1 : 0;
+            }
+        }
+        EXPECT_EQ(map.any(), solid > 0);
+    }
+}
+
+TEST(ObstacleMap, TheVectorPathRunsWhereTheCpuHasIt) {
+#if defined(__x86_64__) || defined(__i386__)
+    EXPECT_EQ(ObstacleMap::vectorised(), __builtin_cpu_supports("ssse3") != 0);
+#else
+    EXPECT_FALSE(ObstacleMap::vectorised());
+#endif
+}
+
+TEST(ObstacleMap, EverySumAroundTheThresholdInEveryChannelOrder) {
+    // All (r, g, b) with channels 0..12 (sums 0..36), each once, in one row: rule 1
+    // decides each by its sum alone, which the bits must follow.
+    std::vector<Color> colours;
+    for (int r = 0; r <= 12; ++r)
+        for (int g = 0; g <= 12; ++g)
+            for (int b = 0; b <= 12; ++b)
+                colours.push_back(Color{.r = static_cast<std::uint8_t>(r), .g = static_cast<std::uint8_t>(g),
+                                        .b = static_cast<std::uint8_t>(b)});
+    const Image scene(static_cast<int>(colours.size()), 1, colours);
+    const ObstacleMap map(scene);
+    for (int x = 0; x < scene.width(); ++x) {
+        const Color c = colours[static_cast<std::size_t>(x)];
+        ASSERT_EQ(map.solid(x, 0), int{c.r} + int{c.g} + int{c.b} < 10) << int{c.r} << " " << int{c.g} << " " << int{c.b};
+    }
+}
+
+TEST(ObstacleMap, ActiveBoxesHoldTheirCellsGrownByTwo) {
+    std::mt19937 rng(7);
+    const Image scene = near_threshold_scene(150, 90, rng);
+    const std::vector<Box> active{Box{.x0 = 10, .y0 = 5, .x1 = 40, .y1 = 30}, Box{.x0 = 97, .y0 = 60, .x1 = 131, .y1 = 88}};
+    const ObstacleMap map(scene, active);
+    for (const Box& b : active) {
+        for (int y = b.y0 - 2; y < b.y1 + 2; ++y)
+            for (int x = b.x0 - 2; x < b.x1 + 2; ++x)
+                ASSERT_EQ(map.solid(x, y), is_obstacle(scene.at(x, y))) << x << ", " << y;
+    }
+}
+
+TEST(ObstacleMap, SolidRunsAndClearBoxesMatchTheBits) {
+    std::mt19937 rng(11);
+    const Image scene = near_threshold_scene(130, 40, rng);
+    const ObstacleMap with_table(scene);
+    const ObstacleMap without_table(scene, {Box{.x0 = 0, .y0 = 0, .x1 = 130, .y1 = 40}});
+    std::uniform_int_distribution<int> xs(0, 130), ys(0, 40);
+    for (int trial = 0; trial < 2000; ++trial) {
+        int x0 = xs(rng), x1 = xs(rng), y0 = ys(rng), y1 = ys(rng);
+        if (x0 > x1) std::swap(x0, x1);
+        if (y0 > y1) std::swap(y0, y1);
+        bool any = false;
+        for (int y = y0; y < y1; ++y) {
+            std::vector<bool> in_run(130, false);
+            with_table.for_each_solid_run(y, x0, x1, [&](int a, int b) {
+                ASSERT_LT(a, b);
+                ASSERT_LE(x0, a);
+                ASSERT_LE(b, x1);
+                for (int x = a; x < b; ++x) in_run[static_cast<std::size_t>(x)] = true;
+                // Maximal: the cells beside a run (within the range) are open.
+                if (a > x0) ASSERT_FALSE(is_obstacle(scene.at(a - 1, y)));
+                if (b < x1) ASSERT_FALSE(is_obstacle(scene.at(b, y)));
+            });
+            for (int x = x0; x < x1; ++x) {
+                ASSERT_EQ(in_run[static_cast<std::size_t>(x)], is_obstacle(scene.at(x, y))) << x << ", " << y;
+                any = any || is_obstacle(scene.at(x, y));
+            }
+        }
+        const Box box{.x0 = x0, .y0 = y0, .x1 = x1, .y1 = y1};
+        ASSERT_EQ(with_table.clear(box), !any);
+        ASSERT_EQ(without_table.clear(box), !any);
+    }
+}
+
+TEST(ShadeChannels, EveryPairOfLightAndSceneValue) {
+    // All 65536 (i, s) pairs laid out as channels, shaded in place in one call and
+    // in calls of every length from 1 to 40 (the 16-channel vector steps and the
+    // tails), against rule 4's shade_channel.
+    std::vector<std::uint8_t> light(65536), scene(65536);
+    for (int k = 0; k < 65536; ++k) {
+        light[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(k >> 8);
+        scene[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(k & 255);
+    }
+    for (const std::size_t chunk : {std::size_t{65536}, std::size_t{1}, std::size_t{15}, std::size_t{16},
+                                    std::size_t{17}, std::size_t{40}}) {
+        std::vector<std::uint8_t> shaded = light;
+        for (std::size_t k = 0; k < shaded.size(); k += chunk) {
+            detail::shade_channels(shaded.data() + k, scene.data() + k, std::min(chunk, shaded.size() - k));
+        }
+        for (std::size_t k = 0; k < shaded.size(); ++k) {
+            ASSERT_EQ(shaded[k], shade_channel(light[k], scene[k])) << "i " << int{light[k]} << " s " << int{scene[k]}
+                                                                    << " in calls of " << chunk;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace raycaster
