@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <optional>
 
 #ifdef __SSE2__
@@ -28,7 +29,7 @@ namespace raycaster::detail {
 ObstacleMap::ObstacleMap(const Image& scene) : width_(scene.width()), height_(scene.height()) {
     allocate();
     mark_solid(scene, bounds());
-    build_columns(bounds());
+    build_columns({bounds()});
     build_summed_area();
 }
 
@@ -37,12 +38,9 @@ ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active)
     allocate();
     std::vector<Box> wider = active;
     for (Box& b : wider) b = Box{b.x0 - 2, b.y0 - 2, b.x1 + 2, b.y1 + 2};
-    Box marked;
-    for_each_covered_run(wider, bounds(), [&](Box run) {
-        mark_solid(scene, run);
-        marked = marked.unite(run);
-    });
-    build_columns(marked);
+    for_each_covered_run(wider, bounds(), [&](Box run) { mark_solid(scene, run); });
+    for (Box& b : wider) b = b.intersect(bounds());
+    build_columns(wider);
 }
 
 void ObstacleMap::allocate() {
@@ -119,7 +117,8 @@ void ObstacleMap::mark_solid(const Image& scene, Box run) {
             std::uint64_t word = 0;
             while (x < end) {
 #if defined(__x86_64__) || defined(__i386__)
-                if (wide && (x & 15) == 0 && x + 16 <= end) {
+                // Sixteen at a time wherever they fit in the word.
+                if (wide && x + 16 <= end) {
                     word |= std::uint64_t{solid16(px + x)} << (x & 63);
                     x += 16;
                     continue;
@@ -135,15 +134,25 @@ void ObstacleMap::mark_solid(const Image& scene, Box run) {
     count_ += count;
 }
 
-void ObstacleMap::build_columns(Box area) {
-    if (area.empty() || count_ == 0) return;
-    // The columns as the 64 x 64 blocks of the rows, transposed.
+void ObstacleMap::build_columns(const std::vector<Box>& areas) {
+    if (count_ == 0) return;
+    // The columns as the 64 x 64 blocks of the rows, transposed: each block that
+    // meets an area once.
+    const std::size_t block_rows = column_words_, block_columns = row_words_;
+    std::vector<bool> wanted(block_rows * block_columns, false);
+    for (const Box& a : areas) {
+        if (a.empty()) continue;
+        for (auto by = static_cast<std::size_t>(a.y0) / 64; by <= static_cast<std::size_t>(a.y1 - 1) / 64; ++by) {
+            for (auto bx = static_cast<std::size_t>(a.x0) / 64; bx <= static_cast<std::size_t>(a.x1 - 1) / 64; ++bx) {
+                wanted[by * block_columns + bx] = true;
+            }
+        }
+    }
     std::uint64_t block[64];
-    const auto by0 = static_cast<std::size_t>(area.y0) / 64, by1 = (static_cast<std::size_t>(area.y1) + 63) / 64;
-    const auto bx0 = static_cast<std::size_t>(area.x0) / 64, bx1 = (static_cast<std::size_t>(area.x1) + 63) / 64;
     const auto height = static_cast<std::size_t>(height_), width = static_cast<std::size_t>(width_);
-    for (std::size_t by = by0; by < by1; ++by) {
-        for (std::size_t bx = bx0; bx < bx1; ++bx) {
+    for (std::size_t by = 0; by < block_rows; ++by) {
+        for (std::size_t bx = 0; bx < block_columns; ++bx) {
+            if (!wanted[by * block_columns + bx]) continue;
             bool any = false;
             for (std::size_t r = 0; r < 64; ++r) {  // block[r] bit c: cell (64 bx + c, 64 by + r)
                 const std::size_t y = by * 64 + r;
@@ -231,18 +240,106 @@ namespace {
 // contribution is read from a table by d^2 when the light's reach holds few d^2
 // (a faint light), or from steps over many pixels, and otherwise computed with
 // exp() per pixel: whichever takes the fewest exp() calls.
-struct CourseSetup final : LightSetup {
-    VisibilityMask lit;
-    std::vector<Color> by_d2;  // by_d2[d2] for d2 <= max_d2, or empty
-    std::optional<FalloffSteps> steps;
+enum class Rule2Path { table, steps, exp };
+
+// The mask of a light with no obstacle in reach: every pixel is lit (accumulate_runs
+// keeps to the pixels within max_d2).
+struct WholeReach {
+    template <class Fn>
+    void for_each_run(int, int from, int to, Fn&& fn) const {
+        if (from < to) fn(from, to);
+    }
 };
 
 // Building the steps costs about four exp() per level (measured: 10 us for a
 // white light, 255 levels): with fewer receivers than that, exp() per pixel is cheaper.
 constexpr std::int64_t kStepsReceiversPerLevel = 4;
 
+// The cheapest way to rule 2 for `light` over `receivers`: a table costs max_d2 + 1
+// exp() calls, the steps about four per level, exp() per pixel one per receiver.
+Rule2Path rule2_path(const PreparedLight& prepared, Box receivers) {
+    const Light& light = prepared.light;
+    const std::int64_t step_cost = kStepsReceiversPerLevel * FalloffSteps::levels(light.color);
+    if (prepared.max_d2 < std::min(receivers.area(), step_cost)) return Rule2Path::table;
+    if (light.strength <= FalloffSteps::kMaxStrength && receivers.area() >= step_cost) return Rule2Path::steps;
+    return Rule2Path::exp;
+}
+
+struct CourseSetup final : LightSetup {
+    bool whole_reach = false;  // no obstacle near: every pixel within max_d2 is lit
+    VisibilityMask lit;        // otherwise the pixels the sweep found lit
+    std::vector<Color> by_d2;  // by_d2[d2] for d2 <= max_d2, or empty
+    const FalloffSteps* steps = nullptr;  // the kernel's shared steps, own_steps, or none
+    std::optional<FalloffSteps> own_steps;
+};
+
 }  // namespace
 
+// The rule-2 tables that lights share: the falloff factors by d^2 of each strength
+// that a table light has, and the steps of each colour and strength that a steps
+// light has (the assignment's layout gives all its lights one strength). Each is
+// built by the first thread that needs it, as long as the farthest reach among its
+// lights needs: a table is exact up to the d^2 it is built for.
+struct CourseKernel::Rule2 {
+    struct Shared {
+        Rule2Path path = Rule2Path::exp;  // table or steps
+        Color color;                      // steps only: a table holds only the falloff factor
+        double strength = 0;
+        std::int64_t max_d2 = -1;
+        std::once_flag built;
+        std::vector<float> falloff;          // table: falloff(d2, strength) for d2 <= max_d2
+        std::optional<FalloffSteps> steps;   // steps
+
+        bool serves(Rule2Path p, const Light& light) const {
+            return p == path && strength == light.strength && (path == Rule2Path::table || color == light.color);
+        }
+        void build() {
+            if (path == Rule2Path::steps) {
+                steps.emplace(color, strength, max_d2);
+                return;
+            }
+            falloff.resize(static_cast<std::size_t>(max_d2) + 1);
+            for (std::int64_t d2 = 0; d2 <= max_d2; ++d2) {
+                falloff[static_cast<std::size_t>(d2)] = raycaster::falloff(d2, strength);
+            }
+        }
+    };
+    std::vector<std::unique_ptr<Shared>> shared;
+
+    // The table for `light` on `path` that reaches at least max_d2, built now if it
+    // was not; nullptr when there is none.
+    Shared* find(Rule2Path path, const Light& light, std::int64_t max_d2) const {
+        for (const auto& t : shared) {
+            if (!t->serves(path, light) || t->max_d2 < max_d2) continue;
+            std::call_once(t->built, [&] { t->build(); });
+            return t.get();
+        }
+        return nullptr;
+    }
+};
+
+CourseKernel::CourseKernel(const Image& scene, const ObstacleMap& obstacles,
+                           const std::vector<PreparedLight>& lights, bool prune, Visibility visibility)
+    : scene_(scene), obstacles_(obstacles), prune_(prune), visibility_(visibility) {
+    auto rule2 = std::make_unique<Rule2>();
+    for (const PreparedLight& p : lights) {
+        if (!prune_ || p.max_d2 < 0 || reach(p).empty()) continue;
+        const Rule2Path path = rule2_path(p, reach(p));
+        if (path == Rule2Path::exp) continue;
+        auto it = std::find_if(rule2->shared.begin(), rule2->shared.end(),
+                               [&](const auto& t) { return t->serves(path, p.light); });
+        if (it == rule2->shared.end()) {
+            it = rule2->shared.insert(it, std::make_unique<Rule2::Shared>());
+            (*it)->path = path;
+            (*it)->color = p.light.color;
+            (*it)->strength = p.light.strength;
+        }
+        (*it)->max_d2 = std::max((*it)->max_d2, p.max_d2);
+    }
+    rule2_ = std::move(rule2);
+}
+
+CourseKernel::~CourseKernel() = default;
 
 namespace {
 
@@ -270,22 +367,37 @@ std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& pr
                                                         RenderStats& stats) const {
     if (!prune_ || prepared.max_d2 < 0 || receivers.empty()) return nullptr;
     auto plan = std::make_unique<CourseSetup>();
-    SweepCounts counts;
-    plan->lit = sweep_visibility(obstacles_, prepared.light.position, receivers, prepared.max_d2,
-                                 visibility_ == Visibility::exact ? SweepModel::exact : SweepModel::course, counts);
-    add_sweep_counts(stats, counts);
-    // The cheapest way to rule 2: a table costs max_d2 + 1 exp() calls, the steps
-    // about four per level, exp() per pixel one per receiver.
+    // A reach with no obstacle in it, nor in the pixel around it that a walk from
+    // its edge may test (walk.hpp), is lit whole under either model: no sweep.
+    const Box reach = prepared.reach;
+    if (obstacles_.any() && obstacles_.clear(Box{reach.x0 - 1, reach.y0 - 1, reach.x1 + 1, reach.y1 + 1})) {
+        plan->whole_reach = true;
+    } else {
+        SweepCounts counts;
+        plan->lit = sweep_visibility(obstacles_, prepared.light.position, receivers, prepared.max_d2,
+                                     visibility_ == Visibility::exact ? SweepModel::exact : SweepModel::course,
+                                     counts);
+        add_sweep_counts(stats, counts);
+    }
     const Light& light = prepared.light;
-    const std::int64_t step_cost = kStepsReceiversPerLevel * FalloffSteps::levels(light.color);
-    if (prepared.max_d2 < std::min(receivers.area(), step_cost)) {
-        plan->by_d2.resize(static_cast<std::size_t>(prepared.max_d2) + 1);
-        for (std::int64_t d2 = 0; d2 <= prepared.max_d2; ++d2) {
-            plan->by_d2[static_cast<std::size_t>(d2)] = contribution(light.color, falloff(d2, light.strength));
-        }
-    } else if (light.strength <= FalloffSteps::kMaxStrength &&
-               receivers.area() >= step_cost) {
-        plan->steps.emplace(light.color, light.strength, prepared.max_d2);
+    const Rule2Path path = rule2_path(prepared, receivers);
+    Rule2::Shared* shared = path == Rule2Path::exp ? nullptr : rule2_->find(path, light, prepared.max_d2);
+    switch (path) {
+        case Rule2Path::table:
+            plan->by_d2.resize(static_cast<std::size_t>(prepared.max_d2) + 1);
+            for (std::int64_t d2 = 0; d2 <= prepared.max_d2; ++d2) {
+                const float k = shared ? shared->falloff[static_cast<std::size_t>(d2)] : falloff(d2, light.strength);
+                plan->by_d2[static_cast<std::size_t>(d2)] = contribution(light.color, k);
+            }
+            break;
+        case Rule2Path::steps:
+            if (shared) {
+                plan->steps = &*shared->steps;
+            } else {
+                plan->steps = &plan->own_steps.emplace(light.color, light.strength, prepared.max_d2);
+            }
+            break;
+        case Rule2Path::exp: break;
     }
     return plan;
 }
@@ -298,6 +410,46 @@ void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer&
     const auto own = plan_for(prepared, region.intersect(reach(prepared)), stats);
     light(prepared, own.get(), region, buffer, stats);
 }
+
+namespace {
+
+// Rule 2 added into acc for the pixels of `box` that `lit` holds (within the
+// light's reach), run by run: from the plan's steps, its table, or exp().
+template <class Mask>
+void accumulate(const Mask& lit, const CourseSetup* plan, const PreparedLight& prepared, Box box, CourseBuffer& acc,
+                std::vector<Color>& line, RenderStats& stats) {
+    const Light& light = prepared.light;
+    const PixelLocation from = light.position;
+    if (plan->steps) {
+        FalloffSteps::Cursor cursor(*plan->steps);
+        accumulate_runs(lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
+            const std::int64_t dy = y - from.y;
+            Color* out = line.data() - a;  // out[x] is pixel x
+            const int mid = std::clamp(from.x, a, b);
+            std::int64_t dx = a - from.x, d2 = dx * dx + dy * dy;
+            // The cursor is left where the last run ended: the first read of each
+            // half may move it either way.
+            if (a < mid) cursor.at(d2);
+            for (int x = a; x < mid; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.down(d2);
+            if (mid < b) cursor.at(d2);
+            for (int x = mid; x < b; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
+            add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
+        });
+    } else {
+        const Color* table = plan->by_d2.empty() ? nullptr : plan->by_d2.data();
+        accumulate_runs(lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
+            const std::int64_t dy = y - from.y;
+            for (int x = a; x < b; ++x) {
+                const std::int64_t dx = x - from.x, d2 = dx * dx + dy * dy;
+                line[static_cast<std::size_t>(x - a)] =
+                    table ? table[d2] : contribution(light.color, falloff(d2, light.strength));
+            }
+            add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
+        });
+    }
+}
+
+}  // namespace
 
 void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_plan, Box region,
                          LightBuffer& buffer, RenderStats& totals) const {
@@ -332,42 +484,23 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
         add_counts(totals, stats);
         return;
     }
-    // With pruning the plan's mask says which pixels are lit (plan_for builds one
-    // whenever the light reaches anything), and only those are visited.
+    // With pruning the plan says which pixels are lit (plan_for makes one whenever
+    // the light reaches anything): the whole reach, or its sweep's mask.
     if (plan == nullptr) return;
     // Each run's contributions into a line, then added to the cells as bytes. Along
     // a row d^2 falls towards the light's column and rises after it, so the steps'
     // cursor only ever moves one way in each half.
     std::vector<Color> line(static_cast<std::size_t>(box.x1 - box.x0));
-    if (plan->steps) {
-        FalloffSteps::Cursor cursor(*plan->steps);
-        accumulate_runs(plan->lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
-            const std::int64_t dy = y - from.y;
-            Color* out = line.data() - a;  // out[x] is pixel x
-            const int mid = std::clamp(from.x, a, b);
-            std::int64_t dx = a - from.x, d2 = dx * dx + dy * dy;
-            // The cursor is left where the last run ended: the first read of each
-            // half may move it either way.
-            if (a < mid) cursor.at(d2);
-            for (int x = a; x < mid; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.down(d2);
-            if (mid < b) cursor.at(d2);
-            for (int x = mid; x < b; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
-            add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
-        });
+    if (plan->whole_reach) {
+        accumulate(WholeReach{}, plan, prepared, box, acc, line, stats);
+        stats.clear_boxes += stats.lit;
     } else {
-        const Color* table = plan->by_d2.empty() ? nullptr : plan->by_d2.data();
-        accumulate_runs(plan->lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
-            const std::int64_t dy = y - from.y;
-            for (int x = a; x < b; ++x) {
-                const std::int64_t dx = x - from.x, d2 = dx * dx + dy * dy;
-                line[static_cast<std::size_t>(x - a)] =
-                    table ? table[d2] : contribution(light.color, falloff(d2, light.strength));
-            }
-            add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
-        });
+        accumulate(plan->lit, plan, prepared, box, acc, line, stats);
     }
     add_counts(totals, stats);
 }
+
+
 
 // shade_channel(i, s) is floor(i * s / 255) for every pair of bytes (color_test
 // checks all 65536 against the float rule), and for x = i * s <= 65025,
@@ -388,7 +521,10 @@ void shade_channels(std::uint8_t* light, const std::uint8_t* scene, std::size_t 
         _mm_storeu_si128(reinterpret_cast<__m128i*>(light + k), _mm_packus_epi16(by_255(lo), by_255(hi)));
     }
 #endif
-    for (; k < n; ++k) light[k] = shade_channel(light[k], scene[k]);
+    for (; k < n; ++k) {
+        const unsigned x = unsigned{light[k]} * unsigned{scene[k]};
+        light[k] = static_cast<std::uint8_t>((x + (x >> 8) + 1) >> 8);
+    }
 }
 
 void CourseKernel::shade(const LightBuffer& buffer, Box region, Image& out) const {

@@ -132,7 +132,7 @@ private:
     int height_;
     void allocate();
     void mark_solid(const Image& scene, Box run);  // the row bits of `run`
-    void build_columns(Box area);  // the column bits of `area` from its row bits
+    void build_columns(const std::vector<Box>& areas);  // the column bits of `areas` (in the image)
     void build_summed_area();
 
     std::uint64_t count_ = 0;
@@ -257,10 +257,13 @@ public:
 // by the rule itself (the course walk or the exact traversal): the reference path.
 class CourseKernel final : public Kernel {
 public:
-    // `visibility` is course or exact.
-    CourseKernel(const Image& scene, const ObstacleMap& obstacles, bool prune,
-                 Visibility visibility = Visibility::course)
-        : scene_(scene), obstacles_(obstacles), prune_(prune), visibility_(visibility) {}
+    // `visibility` is course or exact. `lights` are those the render will light:
+    // the rule-2 tables that several of them can share (one falloff table per
+    // strength, one set of steps per colour, strength and reach) are built here,
+    // once, instead of once per light.
+    CourseKernel(const Image& scene, const ObstacleMap& obstacles, const std::vector<PreparedLight>& lights,
+                 bool prune, Visibility visibility = Visibility::course);
+    ~CourseKernel() override;
 
     // Sums straight into `out`'s pixels (a pixel's 8-bit light and its colour are
     // both three bytes); shade() then works in place.
@@ -280,6 +283,8 @@ private:
     const ObstacleMap& obstacles_;
     bool prune_;
     Visibility visibility_;
+    struct Rule2;  // the shared tables (kernel.cpp)
+    std::unique_ptr<const Rule2> rule2_;
 };
 
 // The pixels [x0, x1) of row y of `box` within squared distance max_d2 of `from`:

@@ -116,7 +116,8 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     const detail::ObstacleMap obstacles = eight_bit ? detail::ObstacleMap(scene, active) : detail::ObstacleMap(scene);
     std::unique_ptr<detail::Kernel> kernel;
     if (eight_bit) {
-        kernel = std::make_unique<detail::CourseKernel>(scene, obstacles, options.prune, options.visibility);
+        kernel = std::make_unique<detail::CourseKernel>(scene, obstacles, prepared, options.prune,
+                                                        options.visibility);
     } else {
         kernel = std::make_unique<detail::ModesKernel>(scene, obstacles, options);
     }

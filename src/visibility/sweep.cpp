@@ -75,6 +75,28 @@ struct Window {
 
 std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b; }            // a >= 0, b > 0
 std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return (a + b - 1) / b; }   // a >= 0, b > 0
+
+// A window's pixels at step i: j from a = ceil(lo i) to b = floor(hi i), with the
+// remainders ra = a lo.d - lo.n i and rb = hi.n i - b hi.d, each in [0, d). Since
+// 0 <= lo, hi <= 1, step i + 1's follow from them with an addition and at most one
+// correction each: a window costs a division only in the step it is made.
+struct WindowPixels {
+    std::int64_t i = 0;  // the step they are for; 0: not known yet
+    std::int64_t a = 0, ra = 0, b = 0, rb = 0;
+};
+
+WindowPixels pixels_at(const Window& w, std::int64_t i) {
+    const std::int64_t a = ceil_div(w.lo.n * i, w.lo.d), b = floor_div(w.hi.n * i, w.hi.d);
+    return {.i = i, .a = a, .ra = a * w.lo.d - w.lo.n * i, .b = b, .rb = w.hi.n * i - b * w.hi.d};
+}
+
+void advance(const Window& w, WindowPixels& p) {
+    ++p.i;
+    p.ra -= w.lo.n;
+    if (p.ra < 0) p.ra += w.lo.d, ++p.a;
+    p.rb += w.hi.n;
+    if (p.rb >= w.hi.d) p.rb -= w.hi.d, ++p.b;
+}
 std::int64_t floor_div_signed(std::int64_t a, std::int64_t b) {                       // b > 0
     return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
@@ -150,13 +172,28 @@ Window blocked(SweepModel model, std::int64_t c, std::int64_t k) {
     return {{2 * k - 1, 2 * c + 1}, {2 * k + 1, 2 * c - 1}};
 }
 
+// The lists an octant sweep works in, kept from one octant to the next so that a
+// light's eight sweeps allocate them once (a faint light's octants are a few
+// steps long, and their allocations would cost as much as their steps).
+struct SweepLists {
+    std::vector<Window> windows, next;
+    std::vector<WindowPixels> pixels, next_pixels;  // windows[k]'s and next[k]'s (the centres' sweep)
+    std::vector<std::int64_t> solids;    // scratch for cut()
+    std::vector<std::int64_t> boundary;  // scratch for cover_step()
+};
+
 class OctantSweep {
 public:
     OctantSweep(const ObstacleMap& obstacles, PixelLocation light, const Octant& octant, SweepModel model,
                 std::int64_t max_d2, Box targets, VisibilityMask& rows, VisibilityMask& columns,
-                SweepCounts& counts, CoverageSink* coverage = nullptr)
-        : obstacles_(obstacles), light_(light), o_(octant), model_(model), max_d2_(max_d2), rows_(rows), columns_(columns),
-          counts_(counts), cov_(coverage) {
+                SweepCounts& counts, SweepLists& lists, CoverageSink* coverage = nullptr)
+        : obstacles_(obstacles), light_(light), o_(octant), model_(model),
+          lag_(model == SweepModel::course ? 2 : 1),
+          max_d2_(max_d2), rows_(rows), columns_(columns), counts_(counts),
+          windows_(lists.windows), next_(lists.next), pixels_(lists.pixels), next_pixels_(lists.next_pixels),
+          solids_(lists.solids), cov_(coverage), boundary_(lists.boundary) {
+        windows_.clear();
+        pixels_.clear();
         // The targets' extent in local coordinates: i in [i_lo, i_hi], j in [j_lo, j_hi].
         const auto range = [](int lo, int hi, int at, int s, std::int64_t& a, std::int64_t& b) {
             // scene coordinates [lo, hi) seen from `at` in direction s
@@ -176,37 +213,50 @@ public:
     }
 
     void run() {
-        const std::int64_t lag = model_ == SweepModel::course ? 2 : 1;
         const std::int64_t reach = integer_sqrt(max_d2_);
         const std::int64_t last = std::min(reach, i_hi_);
         if (j_hi_ < j_lo_) return;  // the targets lie beside this octant
         windows_.push_back({{0, 1}, {1, 1}});
+        pixels_.push_back({});
+        // floor(sqrt(max_d2 - i^2)), the reach's half-width at step i: it only
+        // shrinks as i grows, so it is stepped down rather than taken anew.
+        std::int64_t width = reach;
         for (std::int64_t i = 1; i <= last; ++i) {
-            if (i - lag >= 1) cut(i - lag);
+            while (width * width > max_d2_ - i * i) --width;
+            if (i - lag_ >= 1) cut(i - lag_);
             // Nothing left to light (far steps walk even what the windows shade).
             if (windows_.empty() && !axis_open_ && last <= kDriftFree) break;
             ++counts_.steps;
             // The pixels of step i that may be emitted: within the targets, the
             // octant and the light's reach.
-            const std::int64_t j_cap = std::min({j_hi_, integer_sqrt(max_d2_ - i * i), i});
+            const std::int64_t j_cap = std::min({j_hi_, width, i});
             const bool emit = i >= i_lo_;
             if (axis_open_ && emit && j_lo_ == 0 && j_cap >= 0) emit_run(i, 0, 0);
             std::size_t kept = 0;
-            for (const Window& w : windows_) {
+            for (std::size_t k = 0; k < windows_.size(); ++k) {
+                const Window w = windows_[k];
                 if (cov_) {  // kept while some pixel within the cap can still meet it
                     // first_touch(w, i) > j_cap: pixel j_cap's part ends at or below lo.
                     if ((2 * j_cap + 1) * w.lo.d <= w.lo.n * (2 * i - 1)) continue;
-                    windows_[kept++] = w;
+                    windows_[kept] = w;
+                    pixels_[kept++] = pixels_[k];
                     ++counts_.windows;
                     continue;
                 }
-                const std::int64_t a = ceil_div(w.lo.n * i, w.lo.d);
-                if (a > j_cap) continue;  // beyond the targets or the reach, now and for every later step
-                windows_[kept++] = w;
+                WindowPixels p = pixels_[k];
+                if (p.i == i - 1 && p.i > 0) {
+                    advance(w, p);
+                } else {
+                    p = pixels_at(w, i);
+                }
+                if (p.a > j_cap) continue;  // beyond the targets or the reach, now and for every later step
+                windows_[kept] = w;
+                pixels_[kept++] = p;
                 ++counts_.windows;
-                if (emit) emit_window(i, w, a, floor_div(w.hi.n * i, w.hi.d), j_cap);
+                if (emit) emit_window(i, w, p.a, p.b, j_cap);
             }
             windows_.resize(kept);
+            pixels_.resize(kept);
             if (cov_ && emit) cover_step(i, j_cap);
             if (emit && model_ == SweepModel::course && i > kDriftFree) walk_uncertain(i, j_cap);
         }
@@ -412,28 +462,45 @@ private:
     void cut(std::int64_t c) {
         if (axis_open_ && solid(c, 0)) axis_open_ = false;
         next_.clear();
-        for (const Window& w : windows_) {
+        next_pixels_.clear();
+        for (std::size_t index = 0; index < windows_.size(); ++index) {
+            const Window& w = windows_[index];
+            const WindowPixels p = pixels_[index];
             // Candidate cells: k with k / (c + 1) < hi and (k + 1) / c > lo for the
             // course, widened by one for exact's half-cell offsets; each solid one
-            // is then tested exactly.
-            const std::int64_t k0 = std::max<std::int64_t>(0, floor_div(w.lo.n * c, w.lo.d) - 1);
-            const std::int64_t k1 = ceil_div(w.hi.n * (c + 1), w.hi.d) + 1;
+            // is then tested exactly, so extra candidates cost only their test.
+            // From the window's pixels at step s = c + lag - 1 (lo c > a - lag and
+            // hi (c + 1) < b + 2 there), else by division.
+            std::int64_t k0 = 0, k1 = 0;
+            if (p.i == c + lag_ - 1 && p.i > 0) {
+                k0 = std::max<std::int64_t>(0, p.a - lag_ - 1);
+                k1 = p.b + 3;
+            } else {
+                k0 = std::max<std::int64_t>(0, floor_div(w.lo.n * c, w.lo.d) - 1);
+                k1 = ceil_div(w.hi.n * (c + 1), w.hi.d) + 1;
+            }
             solid_cells(c, k0, k1);
             Slope from = w.lo;
-            bool open = true;
+            bool open = true, cut_any = false;
             for (const std::int64_t k : solids_) {
                 const Window cell = blocked(model_, c, k);
                 if (!(cell.lo < w.hi)) break;     // this and every later cell lies above the window
                 if (!(from < cell.hi)) continue;  // below what is left of the window
                 ++counts_.cells;
+                cut_any = true;
                 if (from <= cell.lo) keep({from, cell.lo});
                 from = cell.hi;
                 open = from <= w.hi;
                 if (!open) break;
             }
-            if (open) keep({from, w.hi});
+            if (!cut_any) {
+                keep(w, p);  // untouched: its pixels carry on
+            } else if (open) {
+                keep({from, w.hi});
+            }
         }
         windows_.swap(next_);
+        pixels_.swap(next_pixels_);
     }
 
     // The solid cells (c, k) with k0 <= k <= k1 into solids_, by increasing k, read
@@ -453,27 +520,34 @@ private:
         if (s < 0) std::reverse(solids_.begin(), solids_.end());
     }
 
-    void keep(Window w) {
+    void keep(Window w, WindowPixels p = {}) {
         // The course's windows emit j >= 1 only: one that holds nothing but slope 0
         // can never emit again.
         if (model_ == SweepModel::course && w.hi.n == 0) return;
         next_.push_back(w);
+        next_pixels_.push_back(p);
     }
 
     const ObstacleMap& obstacles_;
     PixelLocation light_;
     Octant o_;
     SweepModel model_;
+    // The steps by which a solid cell's shadow trails it: the course walk stops
+    // short of P's 3 x 3 block, so cells at major distance i - 1 never block P.
+    std::int64_t lag_;
     std::int64_t max_d2_;
     VisibilityMask& rows_;     // the y-major octants' pixels
     VisibilityMask& columns_;  // the x-major octants' pixels, transposed
     SweepCounts& counts_;
     std::int64_t i_lo_ = 0, i_hi_ = 0, j_lo_ = 0, j_hi_ = 0;
     bool axis_open_ = false;  // course: no solid cell yet on the light's row or column (this octant's side)
-    std::vector<Window> windows_, next_;
-    std::vector<std::int64_t> solids_;  // scratch for cut()
-    CoverageSink* cov_ = nullptr;       // set: analytic coverage instead of centres
-    std::vector<std::int64_t> boundary_;  // scratch for cover_step()
+    std::vector<Window>& windows_;
+    std::vector<Window>& next_;
+    std::vector<WindowPixels>& pixels_;
+    std::vector<WindowPixels>& next_pixels_;
+    std::vector<std::int64_t>& solids_;
+    CoverageSink* cov_ = nullptr;  // set: analytic coverage instead of centres
+    std::vector<std::int64_t>& boundary_;
 };
 
 }  // namespace
@@ -495,6 +569,7 @@ namespace {
 void sweep_octants(const ObstacleMap& obstacles, PixelLocation light, Box box, std::int64_t max_d2,
                    SweepModel model, VisibilityMask& lit, SweepCounts& counts, CoverageSink* coverage = nullptr) {
     VisibilityMask columns(Box{box.y0, box.x0, box.y1, box.x1});
+    SweepLists lists;
     if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) lit.set(light.x, light.y);
     // The light's row belongs to the octants going down (sy = 1), its column to
     // those going right (sx = 1), the diagonals to the x-major ones.
@@ -506,7 +581,7 @@ void sweep_octants(const ObstacleMap& obstacles, PixelLocation light, Box box, s
                                     .transposed = transposed,
                                     .owns_axis = transposed ? sx > 0 : sy > 0,
                                     .owns_diagonal = !transposed};
-                OctantSweep(obstacles, light, octant, model, max_d2, box, lit, columns, counts, coverage).run();
+                OctantSweep(obstacles, light, octant, model, max_d2, box, lit, columns, counts, lists, coverage).run();
             }
         }
     }

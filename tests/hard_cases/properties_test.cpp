@@ -165,5 +165,68 @@ TEST(Structure, NoVisibilityWorkWithoutObstaclesNoSamplingWithoutSamples) {
         << "9 samples per pair not cleared by the box test";
 }
 
+TEST(Structure, AReachWithNoObstacleNearIsLitWholeWithoutASweep) {
+    // One faint light: its reach (prepare_light's box) grown by one pixel is what
+    // the kernel checks. An obstacle just outside that leaves the light unswept and
+    // every pixel of its reach counted as a clear-box pair; one just inside brings
+    // the sweep back. Both match the unpruned reference under either model.
+    const Image open(70, 60, Color{.r = 200, .g = 180, .b = 160});
+    const Light light = hard::light_at(30, 25, kWhite, 20);
+    const detail::PreparedLight prepared =
+        detail::prepare_light(light, detail::Box{.x0 = 0, .y0 = 0, .x1 = 70, .y1 = 60});
+    const detail::Box reach = prepared.reach;
+    ASSERT_LT(reach.x1 + 1, 70) << "the test needs room beside the reach";
+    std::uint64_t within = 0;  // the pixels within max_d2 of the light: all lit, none solid
+    for (int y = 0; y < 60; ++y)
+        for (int x = 0; x < 70; ++x) within += (x - 30) * (x - 30) + (y - 25) * (y - 25) <= prepared.max_d2 ? 1 : 0;
+    for (const Visibility v : {Visibility::course, Visibility::exact}) {
+        for (const int gap : {1, 0}) {  // the obstacle's column: reach.x1 + gap (gap 1: outside the grown box)
+            Image scene = open;
+            scene.at(reach.x1 + gap, 25) = kBlack;
+            RenderStats st;
+            RenderOptions o = mode(v, Shading::course);
+            const Image pruned = render(scene, {light}, o, &st);
+            o.prune = false;
+            EXPECT_EQ(pruned, render(scene, {light}, o)) << visibility_name(v) << ", gap " << gap;
+            if (gap == 1) {
+                EXPECT_EQ(st.sweep_steps, 0u) << visibility_name(v);
+                EXPECT_EQ(st.lit, within) << visibility_name(v);
+                EXPECT_EQ(st.clear_boxes, within) << visibility_name(v);
+            } else {
+                EXPECT_GT(st.sweep_steps, 0u) << visibility_name(v);
+                EXPECT_EQ(st.clear_boxes, 0u) << visibility_name(v);
+            }
+        }
+    }
+}
+
+TEST(Pruning, ClearReachesMatchTheReferenceOnRandomScenes) {
+    // Sparse obstacles and faint lights, so that many reaches are clear and many
+    // are not: every render equals the unpruned one, and both kinds occur (5000
+    // trials were run once by hand, all equal).
+    hard::Rng rng(20261217);
+    std::uint64_t clear = 0, swept = 0;
+    for (int trial = 0; trial < 1000; ++trial) {
+        const int w = rng.between(8, 60), h = rng.between(8, 60);
+        const Image scene = hard::random_scene(rng, w, h, rng.between(0, 2));
+        std::vector<Light> lights;
+        for (int i = 0; i < 3; ++i) {
+            lights.push_back(hard::light_at(rng.between(0, w - 1), rng.between(0, h - 1), hard::palette(i),
+                                            static_cast<double>(rng.between(2, 60))));
+        }
+        for (const Visibility v : {Visibility::course, Visibility::exact}) {
+            RenderStats st;
+            RenderOptions o = mode(v, Shading::course);
+            const Image pruned = render(scene, lights, o, &st);
+            o.prune = false;
+            ASSERT_EQ(pruned, render(scene, lights, o)) << "trial " << trial << ", " << visibility_name(v);
+            clear += st.clear_boxes;
+            swept += st.sweep_steps;
+        }
+    }
+    EXPECT_GT(clear, 0u);
+    EXPECT_GT(swept, 0u);
+}
+
 }  // namespace
 }  // namespace raycaster

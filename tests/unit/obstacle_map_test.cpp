@@ -44,7 +44,8 @@ TEST(ObstacleMap, BitsAreRuleOneAtEveryPixel) {
         std::uint64_t solid = 0;
         for (int y = 0; y < height; ++y) {
             for (int x = 0; x < width; ++x) {
-                ASSERT_EQ(map.solid(x, y), is_obstacle(scene.at(x, y))) << "width " << width << " at " << x << ", " << y;
+                ASSERT_EQ(map.solid(x, y), is_obstacle(scene.at(x, y)))
+                    << "width " << width << " at " << x << ", " << y;
                 solid += is_obstacle(scene.at(x, y)) ? 1 : 0;
             }
         }
@@ -73,14 +74,16 @@ TEST(ObstacleMap, EverySumAroundTheThresholdInEveryChannelOrder) {
     const ObstacleMap map(scene);
     for (int x = 0; x < scene.width(); ++x) {
         const Color c = colours[static_cast<std::size_t>(x)];
-        ASSERT_EQ(map.solid(x, 0), int{c.r} + int{c.g} + int{c.b} < 10) << int{c.r} << " " << int{c.g} << " " << int{c.b};
+        ASSERT_EQ(map.solid(x, 0), int{c.r} + int{c.g} + int{c.b} < 10)
+            << int{c.r} << " " << int{c.g} << " " << int{c.b};
     }
 }
 
 TEST(ObstacleMap, ActiveBoxesHoldTheirCellsGrownByTwo) {
     std::mt19937 rng(7);
     const Image scene = near_threshold_scene(150, 90, rng);
-    const std::vector<Box> active{Box{.x0 = 10, .y0 = 5, .x1 = 40, .y1 = 30}, Box{.x0 = 97, .y0 = 60, .x1 = 131, .y1 = 88}};
+    const std::vector<Box> active{Box{.x0 = 10, .y0 = 5, .x1 = 40, .y1 = 30},
+                                  Box{.x0 = 97, .y0 = 60, .x1 = 131, .y1 = 88}};
     const ObstacleMap map(scene, active);
     for (const Box& b : active) {
         for (int y = b.y0 - 2; y < b.y1 + 2; ++y)

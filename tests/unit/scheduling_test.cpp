@@ -62,7 +62,9 @@ public:
           built_(lights.size(), 0),
           released_(lights.size(), 0) {}
 
-    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override { return std::make_unique<CountBuffer>(box); }
+    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override {
+        return std::make_unique<CountBuffer>(box);
+    }
     Box reach(const PreparedLight& light) const override { return reaches_[index(light)]; }
 
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats&) const override {
