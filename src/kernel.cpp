@@ -1,7 +1,6 @@
 #include "kernel.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -106,7 +105,7 @@ void ObstacleMap::mark_solid(const Image& scene, Box run) {
     static_assert(sizeof(Color) == 3, "Color is three packed bytes");
     const std::size_t w = static_cast<std::size_t>(width_);
     const bool wide = vectorised();
-    std::uint64_t count = 0;
+    std::uint64_t found = 0;  // some bit of every word found
     for (int y = run.y0; y < run.y1; ++y) {
         const Color* px = scene.pixels().data() + static_cast<std::size_t>(y) * w;
         std::uint64_t* bits = row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
@@ -128,14 +127,14 @@ void ObstacleMap::mark_solid(const Image& scene, Box run) {
                 ++x;
             }
             bits[static_cast<std::size_t>(end - 1) >> 6] |= word;
-            count += static_cast<std::uint64_t>(std::popcount(word));
+            found |= word;
         }
     }
-    count_ += count;
+    any_ = any_ || found != 0;
 }
 
 void ObstacleMap::build_columns(const std::vector<Box>& areas) {
-    if (count_ == 0) return;
+    if (!any_) return;
     // The columns as the 64 x 64 blocks of the rows, transposed: each block that
     // meets an area once.
     const std::size_t block_rows = column_words_, block_columns = row_words_;
@@ -185,7 +184,7 @@ void ObstacleMap::build_summed_area() {
 
 bool ObstacleMap::clear(Box box) const {
     const Box b = box.intersect(bounds());
-    if (b.empty() || count_ == 0) return true;
+    if (b.empty() || !any_) return true;
     if (!table_.empty()) {
         return sum_at(b.x1, b.y1) - sum_at(b.x0, b.y1) - sum_at(b.x1, b.y0) + sum_at(b.x0, b.y0) == 0;
     }

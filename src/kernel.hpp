@@ -102,7 +102,7 @@ public:
     // True when no obstacle lies in `box` clipped to the image: O(1) with the
     // summed-area table, O(area) without.
     bool clear(Box box) const;
-    bool any() const { return count_ > 0; }
+    bool any() const { return any_; }
 
 private:
     std::uint32_t sum_at(int x, int y) const {  // obstacles in [0, x) x [0, y)
@@ -135,7 +135,7 @@ private:
     void build_columns(const std::vector<Box>& areas);  // the column bits of `areas` (in the image)
     void build_summed_area();
 
-    std::uint64_t count_ = 0;
+    bool any_ = false;  // some cell is solid
     // Zeroed storage (zeroed_array.hpp): with active boxes only their pages are written.
     std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
     ZeroedArray<std::uint64_t> row_bits_;     // bit x of row y: (x, y) is solid
