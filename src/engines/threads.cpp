@@ -1,11 +1,14 @@
 #include "engines/threads.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <exception>
+#include <memory>
 #include <new>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 namespace raycaster::detail {
@@ -13,25 +16,181 @@ namespace {
 
 ThreadCreateFn g_create = nullptr;
 
-struct Task {
-    const std::function<void(std::size_t)>* work = nullptr;
-    std::size_t index = 0;
-    std::exception_ptr error;
+struct Call;
+
+// A pool thread. Everything but `thread` is guarded by g_mutex.
+struct Worker {
+    pthread_t thread{};
+    pthread_cond_t wake = PTHREAD_COND_INITIALIZER;  // signalled when `call` or `quit` is set
+    Call* call = nullptr;                            // the call whose share it runs; nullptr while idle
+    std::size_t index = 0;                           // which share of `call`
+    bool quit = false;                               // set only while idle: return from worker_main
+    Worker* next = nullptr;                          // the next in a list: parked, or about to be joined
+
+    ~Worker() { pthread_cond_destroy(&wake); }
 };
 
-void* trampoline(void* arg) {
-    auto* task = static_cast<Task*>(arg);
-    try {
-        (*task->work)(task->index);
-    } catch (...) {
-        task->error = std::current_exception();
+// One run_on_threads call, on its caller's stack.
+struct Call {
+    const std::function<void(std::size_t)>& work;
+    std::vector<std::exception_ptr>& errors;  // one per share, each written only by the thread running it
+    std::size_t running = 0;                  // workers still in work(i); guarded by g_mutex
+    pthread_cond_t done = PTHREAD_COND_INITIALIZER;  // signalled, under g_mutex, when running reaches 0
+
+    ~Call() { pthread_cond_destroy(&done); }
+};
+
+// The pool itself is plain data that is never destroyed, so that a call made
+// from a static destructor, even one that runs after g_closer's, still finds a
+// working mutex (it then parks nothing).
+constinit pthread_mutex_t g_mutex = PTHREAD_MUTEX_INITIALIZER;
+constinit Worker* g_parked = nullptr;  // idle workers, the most recently used first
+constinit std::size_t g_parked_count = 0;
+constinit bool g_closed = false;  // set at exit: workers are joined instead of parked
+
+void* worker_main(void* arg) {
+    Worker& self = *static_cast<Worker*>(arg);
+    pthread_mutex_lock(&g_mutex);
+    for (;;) {
+        while (!self.call && !self.quit) pthread_cond_wait(&self.wake, &g_mutex);
+        if (!self.call) break;
+        Call& call = *self.call;
+        const std::size_t i = self.index;
+        pthread_mutex_unlock(&g_mutex);
+        try {
+            call.work(i);
+        } catch (...) {
+            call.errors[i] = std::current_exception();
+        }
+        pthread_mutex_lock(&g_mutex);
+        self.call = nullptr;
+        // Under the mutex: the caller may destroy `call` as soon as it can take it.
+        if (--call.running == 0) pthread_cond_signal(&call.done);
     }
+    pthread_mutex_unlock(&g_mutex);
     return nullptr;
 }
+
+// Tells every worker of `list` (idle, with quit set under g_mutex) to return,
+// then joins and frees them: all are woken before the first join, so that they
+// wind down together.
+void join_all(Worker* list) noexcept {
+    for (Worker* w = list; w; w = w->next) pthread_cond_signal(&w->wake);
+    while (list) {
+        Worker* w = list;
+        list = w->next;
+        pthread_join(w->thread, nullptr);
+        delete w;
+    }
+}
+
+// Takes every parked worker out of the pool, marked to quit; the caller holds g_mutex.
+Worker* unpark_all_locked() noexcept {
+    Worker* list = g_parked;
+    for (Worker* w = list; w; w = w->next) w->quit = true;
+    g_parked = nullptr;
+    g_parked_count = 0;
+    return list;
+}
+
+// Parks the idle workers of `crew` while there is room; returns the others,
+// marked to quit, for join_all. The caller holds g_mutex.
+Worker* park_locked(const std::vector<Worker*>& crew, std::size_t limit) noexcept {
+    Worker* leaving = nullptr;
+    for (Worker* w : crew) {
+        if (!g_closed && g_parked_count < limit) {
+            w->next = g_parked;
+            g_parked = w;
+            ++g_parked_count;
+        } else {
+            w->quit = true;
+            w->next = leaving;
+            leaving = w;
+        }
+    }
+    return leaving;
+}
+
+void park(const std::vector<Worker*>& crew) noexcept {
+    if (crew.empty()) return;
+    const std::size_t limit = parked_thread_limit();
+    pthread_mutex_lock(&g_mutex);
+    Worker* leaving = park_locked(crew, limit);
+    pthread_mutex_unlock(&g_mutex);
+    join_all(leaving);
+}
+
+// The workers for shares 1 to count - 1 of a call: parked ones first, then new
+// ones. If one cannot be started, those taken are parked again and
+// std::system_error is thrown, before any of them was given work.
+std::vector<Worker*> take_workers(std::size_t count) {
+    std::vector<Worker*> crew;
+    if (count <= 1) return crew;
+    crew.reserve(count - 1);
+    pthread_mutex_lock(&g_mutex);
+    while (crew.size() < count - 1 && g_parked) {
+        Worker* w = g_parked;
+        g_parked = w->next;
+        --g_parked_count;
+        crew.push_back(w);
+    }
+    pthread_mutex_unlock(&g_mutex);
+    if (crew.size() == count - 1) return crew;
+
+    const ThreadCreateFn create = g_create ? g_create : &pthread_create;
+    while (crew.size() < count - 1) {
+        int failure = 0;
+        try {
+            auto w = std::make_unique<Worker>();
+            failure = create(&w->thread, nullptr, &worker_main, w.get());
+            if (failure == 0) {
+                crew.push_back(w.release());  // reserved: cannot throw
+                continue;
+            }
+        } catch (...) {
+            park(crew);
+            throw;
+        }
+        const std::size_t failed = crew.size() + 1;  // the share the worker was for
+        park(crew);
+        throw std::system_error(failure, std::generic_category(),
+                                "could not start thread " + std::to_string(failed) + " of " + std::to_string(count) +
+                                    " (no work was run)");
+    }
+    return crew;
+}
+
+// Joins the parked workers at exit (the destructor of the static g_closer), and
+// has every later call join its workers too. A worker busy in a call then
+// (another thread still rendering while main returns) is its call's to join.
+struct PoolCloser {
+    ~PoolCloser() {
+        pthread_mutex_lock(&g_mutex);
+        g_closed = true;
+        Worker* list = unpark_all_locked();
+        pthread_mutex_unlock(&g_mutex);
+        join_all(list);
+    }
+};
+PoolCloser g_closer;
 
 }  // namespace
 
 void set_thread_create_for_testing(ThreadCreateFn create) { g_create = create; }
+
+std::size_t parked_thread_limit() {
+    static const std::size_t limit = std::max<std::size_t>(2, std::thread::hardware_concurrency());
+    return limit;
+}
+
+std::size_t release_pooled_threads_for_testing() {
+    pthread_mutex_lock(&g_mutex);
+    const std::size_t n = g_parked_count;
+    Worker* list = unpark_all_locked();
+    pthread_mutex_unlock(&g_mutex);
+    join_all(list);
+    return n;
+}
 
 namespace {
 
@@ -81,32 +240,41 @@ void rethrow_naming(const std::exception_ptr& error, const std::string& prefix) 
 
 void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& work,
                     const std::function<std::string(std::size_t)>& share) {
-    const ThreadCreateFn create = g_create ? g_create : &pthread_create;
-    std::vector<Task> tasks(count);
-    std::vector<pthread_t> threads;
-    threads.reserve(count);
-    int failure = 0;
+    if (count == 0) return;
+    std::vector<std::exception_ptr> errors(count);
+    const std::vector<Worker*> crew = take_workers(count);  // throws before any work runs
+    if (crew.empty()) {
+        try {
+            work(0);
+        } catch (...) {
+            errors[0] = std::current_exception();
+        }
+    } else {
+        Call call{.work = work, .errors = errors};
+        pthread_mutex_lock(&g_mutex);
+        call.running = crew.size();
+        for (std::size_t k = 0; k < crew.size(); ++k) {
+            crew[k]->call = &call;
+            crew[k]->index = k + 1;
+        }
+        pthread_mutex_unlock(&g_mutex);
+        for (Worker* w : crew) pthread_cond_signal(&w->wake);
+        try {
+            work(0);
+        } catch (...) {
+            errors[0] = std::current_exception();
+        }
+        const std::size_t limit = parked_thread_limit();
+        pthread_mutex_lock(&g_mutex);
+        while (call.running > 0) pthread_cond_wait(&call.done, &g_mutex);
+        Worker* leaving = park_locked(crew, limit);
+        pthread_mutex_unlock(&g_mutex);
+        join_all(leaving);
+    }
     for (std::size_t i = 0; i < count; ++i) {
-        tasks[i].work = &work;
-        tasks[i].index = i;
-        pthread_t thread;
-        failure = create(&thread, nullptr, &trampoline, &tasks[i]);
-        if (failure != 0) break;
-        threads.push_back(thread);
-    }
-    // Join whatever was started, whether or not every start succeeded.
-    for (pthread_t thread : threads) pthread_join(thread, nullptr);
-
-    if (failure != 0) {
-        throw std::system_error(failure, std::generic_category(),
-                                "could not start thread " + std::to_string(threads.size() + 1) + " of " +
-                                    std::to_string(count) + " (the " + std::to_string(threads.size()) +
-                                    " started were joined)");
-    }
-    for (const Task& task : tasks) {
-        if (!task.error) continue;
-        if (share) rethrow_naming(task.error, share(task.index));
-        std::rethrow_exception(task.error);
+        if (!errors[i]) continue;
+        if (share) rethrow_naming(errors[i], share(i));
+        std::rethrow_exception(errors[i]);
     }
 }
 

@@ -1,4 +1,5 @@
-// The engines' only use of threads: start n pthreads, join every one of them.
+// The engines' only use of threads: a call runs its shares on the calling thread
+// and on parked pool workers, started once and reused by later calls.
 #pragma once
 
 #include <pthread.h>
@@ -14,17 +15,42 @@ namespace raycaster::detail {
 using ThreadCreateFn = int (*)(pthread_t*, const pthread_attr_t*, void* (*)(void*), void*);
 
 // Test seam: the function used in place of pthread_create from now on; nullptr
-// restores pthread_create. Not thread-safe: set it before rendering.
+// restores pthread_create. It is called only when a call needs a worker and none
+// is parked (release_pooled_threads_for_testing() empties the pool). Not
+// thread-safe: set it before rendering.
 void set_thread_create_for_testing(ThreadCreateFn create);
 
-// Runs work(i) for every i in [0, count), each on its own pthread, and joins
-// them all before returning. If a worker throws, the first exception (in order
-// of i) is rethrown after every thread has been joined; with `share`, its message
-// is prefixed with share(i) and ": " (say "light engine, thread 1 of 2 (lights
-// 4-7)"; share is called after the joins), see rethrow_naming. If starting thread
-// k fails, threads 0..k-1 are joined and std::system_error is thrown, naming k.
+// Runs work(i) for every i in [0, count) at once, each on its own thread, and
+// returns once every one has finished. work(0) runs on the calling thread,
+// work(1) to work(count - 1) on pool workers: count 0 runs nothing and count 1
+// uses no other thread. The workers are taken from those parked by earlier
+// calls, and started (through pthread_create) only when none is parked; at most
+// parked_thread_limit() stay parked after a call, the rest are joined before it
+// returns. Any number of threads may call this at once, and work may call it
+// again (nested): a call never waits for another call's workers.
+//
+// Every worker a call needs is there before any work runs: if one cannot be
+// started, no work(i) runs at all and std::system_error is thrown with
+// pthread_create's code, naming the thread (numbered from 0, the caller, as the
+// engines' shares are: "could not start thread 3 of 5"); the workers it had
+// already are parked again. If work(i) throws, the first exception (in order of
+// i) is rethrown after every work(i) has finished; with `share`, its message is
+// prefixed with share(i) and ": " (say "light engine, thread 1 of 2 (lights
+// 4-7)"; share is called after every work(i) finished), see rethrow_naming.
+//
+// Parked workers are joined when the program exits (the static destructors of
+// threads.cpp); a call made after that, say from another static destructor,
+// still works but parks nothing.
 void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& work,
                     const std::function<std::string(std::size_t)>& share = {});
+
+// The most workers left parked between calls: max(2, the core count).
+std::size_t parked_thread_limit();
+
+// Test hook: joins the workers parked now (those busy in a call are left alone)
+// and returns how many, so that the next call starts its workers afresh through
+// the create seam.
+std::size_t release_pooled_threads_for_testing();
 
 // Rethrows `error` with its message prefixed by `prefix` and ": ", keeping its
 // kind: std::bad_alloc stays a bad_alloc, std::system_error keeps its code, the

@@ -387,6 +387,17 @@ TEST(Scheduling, RunOnThreadsNamesTheShareOfTheFirstFailingWorker) {
     } catch (const std::runtime_error& e) {
         EXPECT_STREQ(e.what(), "share 2: worker 2");
     }
+    // The caller's own share (and a lone share, run on no other thread) is named the same way.
+    for (const std::size_t count : {1u, 3u}) {
+        try {
+            detail::run_on_threads(
+                count, [](std::size_t i) { throw std::out_of_range("worker " + std::to_string(i)); },
+                [](std::size_t i) { return "share " + std::to_string(i); });
+            FAIL() << "no exception";
+        } catch (const std::out_of_range& e) {
+            EXPECT_STREQ(e.what(), "share 0: worker 0") << count << " shares";
+        }
+    }
 }
 
 }  // namespace
