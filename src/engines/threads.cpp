@@ -47,6 +47,10 @@ constinit pthread_mutex_t g_mutex = PTHREAD_MUTEX_INITIALIZER;
 constinit Worker* g_parked = nullptr;  // idle workers, the most recently used first
 constinit std::size_t g_parked_count = 0;
 constinit bool g_closed = false;  // set at exit: workers are joined instead of parked
+// Parked workers of a parent process, in a forked child: their threads were not
+// copied, so they are never joined or freed (destroying a condition variable the
+// parent's thread waited on may block); kept reachable for leak checkers.
+constinit Worker* g_lost_in_fork = nullptr;
 
 void* worker_main(void* arg) {
     Worker& self = *static_cast<Worker*>(arg);
@@ -120,6 +124,22 @@ void park(const std::vector<Worker*>& crew) noexcept {
     join_all(leaving);
 }
 
+// fork() copies only the forking thread. The handlers hold g_mutex across the
+// fork, so the child's copy of the pool is not caught half-changed, and the
+// child forgets the parked workers its copy names.
+void before_fork() { pthread_mutex_lock(&g_mutex); }
+void after_fork_in_parent() { pthread_mutex_unlock(&g_mutex); }
+void after_fork_in_child() {
+    while (g_parked) {
+        Worker* w = g_parked;
+        g_parked = w->next;
+        w->next = g_lost_in_fork;
+        g_lost_in_fork = w;
+    }
+    g_parked_count = 0;
+    pthread_mutex_unlock(&g_mutex);  // held by this thread since before_fork
+}
+
 // The workers for shares 1 to count - 1 of a call: parked ones first, then new
 // ones. If one cannot be started, those taken are parked again and
 // std::system_error is thrown, before any of them was given work.
@@ -137,6 +157,9 @@ std::vector<Worker*> take_workers(std::size_t count) {
     pthread_mutex_unlock(&g_mutex);
     if (crew.size() == count - 1) return crew;
 
+    // Registered before the first worker exists: until then a fork has nothing to fix.
+    static const int atfork = pthread_atfork(&before_fork, &after_fork_in_parent, &after_fork_in_child);
+    (void)atfork;  // fails only for want of memory, and then a child just keeps stale entries
     const ThreadCreateFn create = g_create ? g_create : &pthread_create;
     while (crew.size() < count - 1) {
         int failure = 0;

@@ -40,7 +40,9 @@ void set_thread_create_for_testing(ThreadCreateFn create);
 //
 // Parked workers are joined when the program exits (the static destructors of
 // threads.cpp); a call made after that, say from another static destructor,
-// still works but parks nothing.
+// still works but parks nothing. fork(): the child holds none of the parent's
+// workers (they were not copied), so its first call starts fresh ones; a fork
+// from inside work(i) leaves the child waiting for workers it does not have.
 void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& work,
                     const std::function<std::string(std::size_t)>& share = {});
 

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <pthread.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -26,6 +28,19 @@
 
 namespace raycaster::detail {
 namespace {
+
+// ThreadSanitizer refuses to start threads in the child of a multi-threaded fork.
+#if defined(__SANITIZE_THREAD__)
+constexpr bool kThreadSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+constexpr bool kThreadSanitizer = true;
+#else
+constexpr bool kThreadSanitizer = false;
+#endif
+#else
+constexpr bool kThreadSanitizer = false;
+#endif
 
 // The number of threads of this process, as the kernel counts them.
 int process_threads() {
@@ -339,6 +354,33 @@ TEST(RunOnThreads, NestedCallsGetWorkersOfTheirOwn) {
     });
     EXPECT_EQ(inner_runs.load(), 9);
     EXPECT_TRUE(all_met.load());
+}
+
+TEST(RunOnThreads, ForkedChildStartsWorkersOfItsOwn) {
+    if (kThreadSanitizer) GTEST_SKIP() << "ThreadSanitizer starts no thread in the child of a multi-threaded fork";
+    // The parent has 2 parked workers. fork() copies only the calling thread, so
+    // the child must start 2 workers of its own (through the hook, copied with
+    // it) instead of handing its shares to threads it does not have and waiting
+    // forever; an alarm turns such a wait into a failure.
+    InjectedCreate inject(1000);
+    threads_of(3);
+    ASSERT_EQ(live_workers(), 2);
+    const pid_t child = fork();
+    ASSERT_NE(child, -1) << "fork failed";
+    if (child == 0) {
+        alarm(10);
+        std::atomic<int> ran{0};
+        run_on_threads(3, [&](std::size_t) { ran.fetch_add(1); });
+        _exit(ran.load() == 3 && g_calls.load() == 4 ? 0 : 1);
+    }
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        << (WIFSIGNALED(status) ? "the child was killed by signal " + std::to_string(WTERMSIG(status))
+                                : "the child exited with " + std::to_string(WEXITSTATUS(status)));
+    // The parent's workers are still its own, and still parked.
+    threads_of(3);
+    EXPECT_EQ(g_calls.load(), 2);
 }
 
 // ---- The engines when pthread_create fails -----------------------------------------
