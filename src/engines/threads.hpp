@@ -27,7 +27,9 @@ void set_thread_create_for_testing(ThreadCreateFn create);
 // calls, and started (through pthread_create) only when none is parked; at most
 // parked_thread_limit() stay parked after a call, the rest are joined before it
 // returns. Any number of threads may call this at once, and work may call it
-// again (nested): a call never waits for another call's workers.
+// again (nested): a call never waits for another call's workers. A worker
+// outlives the call: thread_local state that work leaves behind is seen by the
+// next call's work on that thread.
 //
 // Every worker a call needs is there before any work runs: if one cannot be
 // started, no work(i) runs at all and std::system_error is thrown with
