@@ -301,6 +301,9 @@ private:
         //     when only its upper end is;
         //   - in between rounding could go either way: the walk decides.
         const auto drift = [i](std::int64_t j) {
+            // The diagonal, where g = i and e = 2 i^2 < 7 i^2, needs no gcd: it ends
+            // every step of the window that reaches it.
+            if (j == i) return Drift::none;
             const std::int64_t g = std::gcd(i, j), e = 2 * j * (i - j + g);
             return e < 7 * g * i ? Drift::none : e <= 9 * g * i ? Drift::unsure : Drift::short_of_corners;
         };
