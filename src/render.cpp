@@ -9,6 +9,7 @@
 #include <string>
 
 #include "engines/engines.hpp"
+#include "engines/threads.hpp"
 #include "kernel_modes.hpp"
 
 namespace raycaster {
@@ -93,6 +94,10 @@ void validate(const Image& scene, const std::vector<Light>& lights, const Render
 Image render(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options,
              RenderStats* stats) {
     validate(scene, lights, options);
+    // The workers of a parallel engine wake while the scene is prepared (threads.hpp).
+    if (options.engine != Engine::sequential && options.max_threads > 1 && lights.size() > 1) {
+        detail::warm_pooled_threads(static_cast<std::size_t>(options.max_threads) - 1);
+    }
     // Course shading of point lights with one sample, under course or exact
     // visibility: the 8-bit kernel with the sweep. Everything else (precise shading,
     // samples, area lights): the modes kernel.

@@ -1,6 +1,10 @@
 #include "engines/threads.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cerrno>
 #include <exception>
 #include <memory>
@@ -9,6 +13,7 @@
 #include <string>
 #include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace raycaster::detail {
@@ -18,66 +23,107 @@ ThreadCreateFn g_create = nullptr;
 
 struct Call;
 
-// A pool thread. Everything but `thread` is guarded by g_mutex.
+// How long a thread spins before it sleeps: a worker whose share is done, waiting
+// for its next call, and a caller whose own share is done, waiting for its
+// workers. Waking a sleeping thread costs 35-70 us on a VM whose other core went
+// idle (measured here: the wake-up IPI and the idle vCPU's return), against
+// renders of 0.2-3 ms, so a pool of sleepers cannot give two threads their
+// speedup; OpenMP's and TBB's workers spin the same way, and longer.
+constexpr std::chrono::microseconds kWorkerSpin{1000};
+constexpr std::chrono::microseconds kCallerSpin{2000};
+
+void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+// Spins until ready() or for `limit`, letting other threads run now and then (a
+// spinner must not keep a core from a thread that has work); returns ready().
+template <class Ready>
+bool spin_until(Ready&& ready, std::chrono::microseconds limit) {
+    using clock = std::chrono::steady_clock;
+    const auto until = clock::now() + limit;
+    for (unsigned n = 1;; ++n) {
+        if (ready()) return true;
+        cpu_relax();
+        if (n % 64 == 0) {
+            if (clock::now() >= until) return ready();
+            if (n % 1024 == 0) sched_yield();
+        }
+    }
+}
+
 struct Worker {
     pthread_t thread{};
-    pthread_cond_t wake = PTHREAD_COND_INITIALIZER;  // signalled when `call` or `quit` is set
-    Call* call = nullptr;                            // the call whose share it runs; nullptr while idle
-    std::size_t index = 0;                           // which share of `call`
-    bool quit = false;                               // set only while idle: return from worker_main
-    Worker* next = nullptr;                          // the next in a list: parked, or about to be joined
+    pthread_cond_t wake = PTHREAD_COND_INITIALIZER;  // signalled when a sleeping worker gets `call`, `quit` or `warm`
+    std::atomic<Call*> call{nullptr};  // the call whose share it runs; nullptr while idle; set under g_mutex
+    std::size_t index = 0;             // which share of `call`, written before `call`
+    std::atomic<bool> quit{false};     // set (under g_mutex) only while idle: return from worker_main
+    bool sleeping = false;             // in pthread_cond_wait on `wake`; guarded by g_mutex
+    bool warm = false;                 // woken to spin for a call about to come; guarded by g_mutex
+    Worker* next = nullptr;            // the next in a list: parked, or about to be joined
 
     ~Worker() { pthread_cond_destroy(&wake); }
 };
 
-// One run_on_threads call, on its caller's stack.
 struct Call {
     const std::function<void(std::size_t)>& work;
     std::vector<std::exception_ptr>& errors;  // one per share, each written only by the thread running it
-    std::size_t running = 0;                  // workers still in work(i); guarded by g_mutex
+    // Workers still in work(i): changed under g_mutex, read without it while the
+    // caller spins (the caller then takes g_mutex before the Call goes away).
+    std::atomic<std::size_t> running{0};
+    bool waiting = false;                            // the caller sleeps on `done`; guarded by g_mutex
     pthread_cond_t done = PTHREAD_COND_INITIALIZER;  // signalled, under g_mutex, when running reaches 0
 
     ~Call() { pthread_cond_destroy(&done); }
 };
 
-// The pool itself is plain data that is never destroyed, so that a call made
-// from a static destructor, even one that runs after g_closer's, still finds a
-// working mutex (it then parks nothing).
 constinit pthread_mutex_t g_mutex = PTHREAD_MUTEX_INITIALIZER;
 constinit Worker* g_parked = nullptr;  // idle workers, the most recently used first
 constinit std::size_t g_parked_count = 0;
 constinit bool g_closed = false;  // set at exit: workers are joined instead of parked
-// Parked workers of a parent process, in a forked child: their threads were not
-// copied, so they are never joined or freed (destroying a condition variable the
-// parent's thread waited on may block); kept reachable for leak checkers.
 constinit Worker* g_lost_in_fork = nullptr;
+
+// The worker's next call, or nullptr when it is to quit: spins a while, then
+// sleeps until a call, quit or warm comes (warm: spin again).
+Call* next_call(Worker& self) {
+    const auto ready = [&] {
+        return self.call.load(std::memory_order_acquire) != nullptr || self.quit.load(std::memory_order_acquire);
+    };
+    while (!spin_until(ready, kWorkerSpin)) {
+        pthread_mutex_lock(&g_mutex);
+        bool warmed = false;
+        while (!ready() && !warmed) {
+            self.sleeping = true;
+            pthread_cond_wait(&self.wake, &g_mutex);
+            self.sleeping = false;
+            warmed = std::exchange(self.warm, false);
+        }
+        pthread_mutex_unlock(&g_mutex);
+    }
+    return self.call.load(std::memory_order_acquire);
+}
 
 void* worker_main(void* arg) {
     Worker& self = *static_cast<Worker*>(arg);
-    pthread_mutex_lock(&g_mutex);
-    for (;;) {
-        while (!self.call && !self.quit) pthread_cond_wait(&self.wake, &g_mutex);
-        if (!self.call) break;
-        Call& call = *self.call;
+    while (Call* call = next_call(self)) {
         const std::size_t i = self.index;
-        pthread_mutex_unlock(&g_mutex);
         try {
-            call.work(i);
+            call->work(i);
         } catch (...) {
-            call.errors[i] = std::current_exception();
+            call->errors[i] = std::current_exception();
         }
         pthread_mutex_lock(&g_mutex);
-        self.call = nullptr;
-        // Under the mutex: the caller may destroy `call` as soon as it can take it.
-        if (--call.running == 0) pthread_cond_signal(&call.done);
+        self.call.store(nullptr, std::memory_order_relaxed);
+        if (call->running.fetch_sub(1, std::memory_order_acq_rel) == 1 && call->waiting) {
+            pthread_cond_signal(&call->done);
+        }
+        pthread_mutex_unlock(&g_mutex);
     }
-    pthread_mutex_unlock(&g_mutex);
     return nullptr;
 }
 
-// Tells every worker of `list` (idle, with quit set under g_mutex) to return,
-// then joins and frees them: all are woken before the first join, so that they
-// wind down together.
 void join_all(Worker* list) noexcept {
     for (Worker* w = list; w; w = w->next) pthread_cond_signal(&w->wake);
     while (list) {
@@ -91,7 +137,7 @@ void join_all(Worker* list) noexcept {
 // Takes every parked worker out of the pool, marked to quit; the caller holds g_mutex.
 Worker* unpark_all_locked() noexcept {
     Worker* list = g_parked;
-    for (Worker* w = list; w; w = w->next) w->quit = true;
+    for (Worker* w = list; w; w = w->next) w->quit.store(true, std::memory_order_release);
     g_parked = nullptr;
     g_parked_count = 0;
     return list;
@@ -107,7 +153,7 @@ Worker* park_locked(const std::vector<Worker*>& crew, std::size_t limit) noexcep
             g_parked = w;
             ++g_parked_count;
         } else {
-            w->quit = true;
+            w->quit.store(true, std::memory_order_release);
             w->next = leaving;
             leaving = w;
         }
@@ -206,6 +252,16 @@ std::size_t parked_thread_limit() {
     return limit;
 }
 
+void warm_pooled_threads(std::size_t count) {
+    pthread_mutex_lock(&g_mutex);
+    for (Worker* w = g_parked; w && count > 0; w = w->next, --count) {
+        if (!w->sleeping) continue;
+        w->warm = true;
+        pthread_cond_signal(&w->wake);
+    }
+    pthread_mutex_unlock(&g_mutex);
+}
+
 std::size_t release_pooled_threads_for_testing() {
     pthread_mutex_lock(&g_mutex);
     const std::size_t n = g_parked_count;
@@ -275,21 +331,23 @@ void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& w
     } else {
         Call call{.work = work, .errors = errors};
         pthread_mutex_lock(&g_mutex);
-        call.running = crew.size();
+        call.running.store(crew.size(), std::memory_order_relaxed);
         for (std::size_t k = 0; k < crew.size(); ++k) {
-            crew[k]->call = &call;
             crew[k]->index = k + 1;
+            crew[k]->call.store(&call, std::memory_order_release);
+            if (crew[k]->sleeping) pthread_cond_signal(&crew[k]->wake);  // a spinning one sees `call`
         }
         pthread_mutex_unlock(&g_mutex);
-        for (Worker* w : crew) pthread_cond_signal(&w->wake);
         try {
             work(0);
         } catch (...) {
             errors[0] = std::current_exception();
         }
         const std::size_t limit = parked_thread_limit();
+        spin_until([&] { return call.running.load(std::memory_order_acquire) == 0; }, kCallerSpin);
         pthread_mutex_lock(&g_mutex);
-        while (call.running > 0) pthread_cond_wait(&call.done, &g_mutex);
+        call.waiting = true;
+        while (call.running.load(std::memory_order_relaxed) > 0) pthread_cond_wait(&call.done, &g_mutex);
         Worker* leaving = park_locked(crew, limit);
         pthread_mutex_unlock(&g_mutex);
         join_all(leaving);
