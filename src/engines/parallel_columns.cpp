@@ -1,14 +1,15 @@
 // Column-parallel: each thread takes a contiguous block of columns (or, with
 // column_chunk > 0, chunks of that many columns, one at a time, as it finishes the
-// last), lights it from every light into that piece's own buffer and shades it.
+// last), lights it from every light into that piece's buffer and shades it.
 // Threads write only their own columns of the output image, so no lock is needed.
-// The pieces' buffers are separate (two threads can share at most the one cache
-// line where two buffers meet, where one shared buffer would share a line in every
-// row at each block boundary), and all are allocated by the calling thread before
-// the threads start, so in chunk mode they cover the whole reach at once:
-// buffers allocated in the threads came from per-thread malloc arenas, which hand
-// their pages back between renders, so every render faulted them in again
-// (large_dense.png, 2 threads: 48 more page faults per render than with 1).
+// A piece's buffer is the kernel's (Kernel::make_buffer): the course kernel's is
+// the piece's own columns of the output image, so two threads share at most the
+// cache line where two pieces meet in each row; the modes kernel's are buffers of
+// their own. All are made by the calling thread before the threads start, so in
+// chunk mode they cover the whole reach at once: buffers allocated in the threads
+// came from per-thread malloc arenas, which hand their pages back between renders,
+// so every render faulted them in again (large_dense.png, 2 threads: 48 more page
+// faults per render than with 1).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
