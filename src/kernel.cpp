@@ -1,5 +1,7 @@
 #include "kernel.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -25,21 +27,54 @@
 
 namespace raycaster::detail {
 
-ObstacleMap::ObstacleMap(const Image& scene) : width_(scene.width()), height_(scene.height()) {
+ObstacleMap::ObstacleMap(const Image& scene)
+    : width_(scene.width()), height_(scene.height()), scene_(&scene), areas_{bounds()} {
     allocate();
-    mark_solid(scene, bounds());
-    build_columns({bounds()});
+    build();
     build_summed_area();
 }
 
 ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active)
-    : width_(scene.width()), height_(scene.height()) {
+    : ObstacleMap(scene, active, Deferred{}) {
+    build();
+}
+
+ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active, Deferred)
+    : width_(scene.width()), height_(scene.height()), scene_(&scene) {
     allocate();
-    std::vector<Box> wider = active;
-    for (Box& b : wider) b = Box{b.x0 - 2, b.y0 - 2, b.x1 + 2, b.y1 + 2};
-    for_each_covered_run(wider, bounds(), [&](Box run) { mark_solid(scene, run); });
-    for (Box& b : wider) b = b.intersect(bounds());
-    build_columns(wider);
+    for (const Box& b : active) {
+        const Box wider = Box{b.x0 - 2, b.y0 - 2, b.x1 + 2, b.y1 + 2}.intersect(bounds());
+        if (!wider.empty()) areas_.push_back(wider);
+    }
+}
+
+void ObstacleMap::build() {
+    const std::size_t parts = column_words_;
+    for (std::size_t p; (p = next_part_.fetch_add(1, std::memory_order_relaxed)) < parts;) {
+        // Counted even if building it throws (say bad_alloc), so that no thread
+        // waits for it for ever: the exception fails the render, whose threads
+        // finish with what they have.
+        struct Counted {
+            std::atomic<std::size_t>& built;
+            ~Counted() { built.fetch_add(1, std::memory_order_release); }
+        } counted{.built = parts_built_};
+        build_part(p);
+    }
+    // Parts another thread is still building: a band of 64 rows takes microseconds.
+    for (unsigned n = 1; parts_built_.load(std::memory_order_acquire) < parts; ++n) {
+        if (n % 64 == 0) sched_yield();
+    }
+}
+
+void ObstacleMap::build_part(std::size_t part) {
+    const int y0 = static_cast<int>(part) * 64;
+    const Box band{0, y0, width_, std::min(height_, y0 + 64)};
+    bool found = false;
+    for_each_covered_run(areas_, band, [&](Box run) { found = mark_solid(*scene_, run) || found; });
+    if (found) {
+        any_.store(true, std::memory_order_relaxed);
+        build_columns(part);
+    }
 }
 
 void ObstacleMap::allocate() {
@@ -101,7 +136,7 @@ bool ObstacleMap::vectorised() {
 #endif
 }
 
-void ObstacleMap::mark_solid(const Image& scene, Box run) {
+bool ObstacleMap::mark_solid(const Image& scene, Box run) {
     static_assert(sizeof(Color) == 3, "Color is three packed bytes");
     const std::size_t w = static_cast<std::size_t>(width_);
     const bool wide = vectorised();
@@ -130,39 +165,35 @@ void ObstacleMap::mark_solid(const Image& scene, Box run) {
             found |= word;
         }
     }
-    any_ = any_ || found != 0;
+    return found != 0;
 }
 
-void ObstacleMap::build_columns(const std::vector<Box>& areas) {
-    if (!any_) return;
-    // The columns as the 64 x 64 blocks of the rows, transposed: each block that
-    // meets an area once.
-    const std::size_t block_rows = column_words_, block_columns = row_words_;
-    std::vector<bool> wanted(block_rows * block_columns, false);
-    for (const Box& a : areas) {
-        if (a.empty()) continue;
-        for (auto by = static_cast<std::size_t>(a.y0) / 64; by <= static_cast<std::size_t>(a.y1 - 1) / 64; ++by) {
-            for (auto bx = static_cast<std::size_t>(a.x0) / 64; bx <= static_cast<std::size_t>(a.x1 - 1) / 64; ++bx) {
-                wanted[by * block_columns + bx] = true;
-            }
+void ObstacleMap::build_columns(std::size_t by) {
+    // The columns as the 64 x 64 blocks of the rows, transposed: the blocks of
+    // this band of rows that meet an area.
+    const std::size_t block_columns = row_words_;
+    std::vector<bool> wanted(block_columns, false);
+    const int y0 = static_cast<int>(by) * 64, y1 = y0 + 64;
+    for (const Box& a : areas_) {
+        if (a.y1 <= y0 || a.y0 >= y1) continue;
+        for (auto bx = static_cast<std::size_t>(a.x0) / 64; bx <= static_cast<std::size_t>(a.x1 - 1) / 64; ++bx) {
+            wanted[bx] = true;
         }
     }
     std::uint64_t block[64];
     const auto height = static_cast<std::size_t>(height_), width = static_cast<std::size_t>(width_);
-    for (std::size_t by = 0; by < block_rows; ++by) {
-        for (std::size_t bx = 0; bx < block_columns; ++bx) {
-            if (!wanted[by * block_columns + bx]) continue;
-            bool any = false;
-            for (std::size_t r = 0; r < 64; ++r) {  // block[r] bit c: cell (64 bx + c, 64 by + r)
-                const std::size_t y = by * 64 + r;
-                block[r] = y < height ? row_bits_[y * row_words_ + bx] : 0;
-                any = any || block[r] != 0;
-            }
-            if (!any) continue;
-            transpose64(block);  // block[c] bit r: the same cell
-            for (std::size_t c = 0; c < 64 && bx * 64 + c < width; ++c) {
-                column_bits_[(bx * 64 + c) * column_words_ + by] = block[c];
-            }
+    for (std::size_t bx = 0; bx < block_columns; ++bx) {
+        if (!wanted[bx]) continue;
+        bool any = false;
+        for (std::size_t r = 0; r < 64; ++r) {  // block[r] bit c: cell (64 bx + c, 64 by + r)
+            const std::size_t y = by * 64 + r;
+            block[r] = y < height ? row_bits_[y * row_words_ + bx] : 0;
+            any = any || block[r] != 0;
+        }
+        if (!any) continue;
+        transpose64(block);  // block[c] bit r: the same cell
+        for (std::size_t c = 0; c < 64 && bx * 64 + c < width; ++c) {
+            column_bits_[(bx * 64 + c) * column_words_ + by] = block[c];
         }
     }
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -58,6 +59,17 @@ public:
     // as open and any() does not count them, so callers must not ask there.
     ObstacleMap(const Image& scene, const std::vector<Box>& active);
 
+    // As above, but built only by build(), which the threads of an engine share.
+    // `scene` must outlive the building.
+    struct Deferred {};
+    ObstacleMap(const Image& scene, const std::vector<Box>& active, Deferred);
+
+    // Builds the parts (bands of 64 rows) that no thread has taken yet, then waits
+    // until every part is built: a thread may read the map once this returns. Any
+    // number of threads may call it, at once and more than once; a thread that comes
+    // late finds it all built and returns at once.
+    void build();
+
     int width() const { return width_; }
     int height() const { return height_; }
     Box bounds() const { return {0, 0, width_, height_}; }
@@ -102,7 +114,7 @@ public:
     // True when no obstacle lies in `box` clipped to the image: O(1) with the
     // summed-area table, O(area) without.
     bool clear(Box box) const;
-    bool any() const { return any_; }
+    bool any() const { return any_.load(std::memory_order_relaxed); }
 
 private:
     std::uint32_t sum_at(int x, int y) const {  // obstacles in [0, x) x [0, y)
@@ -131,11 +143,15 @@ private:
     int width_;
     int height_;
     void allocate();
-    void mark_solid(const Image& scene, Box run);  // the row bits of `run`
-    void build_columns(const std::vector<Box>& areas);  // the column bits of `areas` (in the image)
+    void build_part(std::size_t part);
+    bool mark_solid(const Image& scene, Box run);  // the row bits of `run`; true if some cell is solid
+    void build_columns(std::size_t block_row);     // the column bits of areas_ in rows 64 block_row..
     void build_summed_area();
 
-    bool any_ = false;  // some cell is solid
+    const Image* scene_ = nullptr;  // while building
+    std::vector<Box> areas_;        // where the bits hold (within the image)
+    std::atomic<std::size_t> next_part_{0}, parts_built_{0};
+    std::atomic<bool> any_{false};  // some cell is solid
     // Zeroed storage (zeroed_array.hpp): with active boxes only their pages are written.
     std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
     ZeroedArray<std::uint64_t> row_bits_;     // bit x of row y: (x, y) is solid

@@ -118,7 +118,10 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     // (sampled segments, area lights) test boxes anywhere, through the table.
     std::vector<detail::Box> active;
     for (const detail::PreparedLight& p : prepared) active.push_back(options.prune ? p.reach : image);
-    const detail::ObstacleMap obstacles = eight_bit ? detail::ObstacleMap(scene, active) : detail::ObstacleMap(scene);
+    // The 8-bit kernel's map is built by the engine's threads together, first thing
+    // (RenderJob::prepare); the modes kernel's table needs it whole, here.
+    detail::ObstacleMap obstacles = eight_bit ? detail::ObstacleMap(scene, active, detail::ObstacleMap::Deferred{})
+                                              : detail::ObstacleMap(scene);
     std::unique_ptr<detail::Kernel> kernel;
     if (eight_bit) {
         kernel = std::make_unique<detail::CourseKernel>(scene, obstacles, prepared, options.prune,
@@ -133,6 +136,7 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     s = RenderStats{};
     s.prepare_seconds = prepare_seconds;
     const detail::RenderJob job{.kernel = *kernel,
+                                .prepare = [&obstacles] { obstacles.build(); },
                                 .image = image,
                                 .lights = prepared,
                                 .max_threads = options.max_threads,

@@ -13,6 +13,11 @@ namespace raycaster::detail {
 // Everything a scheduler needs, prepared once by the dispatcher (render.cpp).
 struct RenderJob {
     const Kernel& kernel;
+    // What every thread of the engine runs before it asks the kernel anything:
+    // its share of building what the kernel reads (ObstacleMap::build), or empty.
+    // Safe to run on any number of threads at once; each returns when all of it is
+    // done.
+    std::function<void()> prepare = {};
     Box image;
     const std::vector<PreparedLight>& lights;
     int max_threads = 1;

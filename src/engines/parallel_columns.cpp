@@ -91,6 +91,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // Progress: each light over a block or chunk, and its shading, one piece.
     ProgressCounter progress(job.progress, piece_count * (count + 1));
     run_on_threads(threads, [&](std::size_t t) {
+        if (job.prepare) job.prepare();
         const std::size_t first = split(count, threads, t).begin;
         bool block_done = false;
         // The thread's next piece: its block once, or the next free chunk; piece_count when none is left.

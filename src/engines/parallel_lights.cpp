@@ -82,6 +82,7 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     };
     ProgressCounter progress(job.progress, band_count * all_sweeps);  // one piece: a sweep over a band
     run_on_threads(threads, [&](std::size_t t) {
+        if (job.prepare) job.prepare();
         const Range mine = split(count, threads, t);
         for (std::size_t first = mine.begin; first < mine.end; first += kLightsPerSweep) {
             const Range group{first, std::min(mine.end, first + kLightsPerSweep)};

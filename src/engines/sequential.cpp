@@ -8,6 +8,7 @@ namespace raycaster::detail {
 Image run_sequential(const RenderJob& job, RenderStats& stats) {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
+    if (job.prepare) job.prepare();
     const std::vector<Box> boxes = reaches(job);
     Image out(job.image.x1, job.image.y1);
     const auto buffer = job.kernel.make_buffer(reached_box(boxes), out);
