@@ -303,19 +303,55 @@ private:
     std::unique_ptr<const Rule2> rule2_;
 };
 
+// The radius cull's rows: what is left of max_d2 on the row dy away from the
+// light, whose pixels within reach are those with dx^2 <= left (none when left < 0).
+inline std::int64_t left_on_row(std::int64_t max_d2, std::int64_t dy) { return max_d2 - dy * dy; }
+
+inline constexpr std::int64_t kNoCull = std::int64_t{1} << 62;  // beyond any image's d^2
+
+// The pixels [x0, x1) of a row of `box` with |x - from.x| <= half_width.
+inline std::pair<int, int> span_within(Box box, PixelLocation from, std::int64_t half_width) {
+    const int x0 = static_cast<int>(std::max<std::int64_t>(box.x0, from.x - half_width));
+    const int x1 = static_cast<int>(std::min<std::int64_t>(box.x1, from.x + half_width + 1));
+    return {x0, std::max(x0, x1)};
+}
+
 // The pixels [x0, x1) of row y of `box` within squared distance max_d2 of `from`:
 // |dx| <= reach, the largest with dx^2 <= max_d2 - dy^2; x0 == x1 when none is
 // (max_d2 = INT64_MAX: no cull).
 inline std::pair<int, int> row_within(Box box, PixelLocation from, std::int64_t max_d2, int y) {
-    const std::int64_t dy = y - from.y;
-    const std::int64_t left = max_d2 - dy * dy;
+    const std::int64_t left = left_on_row(max_d2, y - from.y);
     if (left < 0) return {box.x0, box.x0};
-    constexpr std::int64_t kNoCull = std::int64_t{1} << 62;  // beyond any image's d^2
-    const std::int64_t reach = left >= kNoCull ? kNoCull : integer_sqrt(left);
-    const int x0 = static_cast<int>(std::max<std::int64_t>(box.x0, from.x - reach));
-    const int x1 = static_cast<int>(std::min<std::int64_t>(box.x1, from.x + reach + 1));
-    return {x0, std::max(x0, x1)};
+    return span_within(box, from, left >= kNoCull ? kNoCull : integer_sqrt(left));
 }
+
+// row_within for the rows of a box taken in order: the half-width only grows
+// towards the light's row and shrinks after it, so it is stepped from the last
+// row's instead of taken anew (a faint light's rows are short, and a square root
+// per row cost as much as the row).
+class RowsWithin {
+public:
+    RowsWithin(Box box, PixelLocation from, std::int64_t max_d2) : box_(box), from_(from), max_d2_(max_d2) {}
+
+    std::pair<int, int> at(int y) {
+        const std::int64_t left = left_on_row(max_d2_, y - from_.y);
+        if (left < 0) return {box_.x0, box_.x0};
+        if (left >= kNoCull) return span_within(box_, from_, kNoCull);
+        if (half_ < 0) {
+            half_ = integer_sqrt(left);
+        } else {
+            while ((half_ + 1) * (half_ + 1) <= left) ++half_;
+            while (half_ * half_ > left) --half_;
+        }
+        return span_within(box_, from_, half_);
+    }
+
+private:
+    Box box_;
+    PixelLocation from_;
+    std::int64_t max_d2_;
+    std::int64_t half_ = -1;  // the last row's half-width; -1: none yet
+};
 
 // The loop every kernel runs over a light's box: visits each pixel the light could
 // still change, counting the others into `stats` (pairs_considered, obstacle_pixels,
@@ -376,8 +412,9 @@ void accumulate_runs(const Mask& mask, Box box, PixelLocation from, std::int64_t
                      RenderStats& stats, AddRun&& add_run) {
     if (box.empty()) return;
     std::uint64_t within = 0, count = 0;
+    RowsWithin rows(box, from, max_d2);
     for (int y = box.y0; y < box.y1; ++y) {
-        const auto [x0, x1] = row_within(box, from, max_d2, y);
+        const auto [x0, x1] = rows.at(y);
         if (x0 >= x1) continue;
         within += static_cast<std::uint64_t>(x1 - x0);
         Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)

@@ -1,17 +1,20 @@
-// The obstacle map's bits (src/kernel.hpp) against rule 1 pixel by pixel, and the
-// kernel's in-place shading against rule 4 channel by channel: both are the rules
-// computed sixteen at a time, so each is checked against the rule's own function
-// on every input that could tell them apart.
+// The obstacle map's bits (src/kernel.hpp) against rule 1 pixel by pixel, the
+// kernel's in-place shading against rule 4 channel by channel, and the radius
+// cull's stepped rows against row_within: each is a rule computed a faster way, so
+// each is checked against the rule's own function on inputs that could tell them
+// apart.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
 #include "kernel.hpp"
 #include "raycaster/color.hpp"
 #include "raycaster/image.hpp"
+#include "raycaster/light.hpp"
 
 namespace raycaster {
 namespace {
@@ -122,6 +125,24 @@ TEST(ObstacleMap, SolidRunsAndClearBoxesMatchTheBits) {
         const Box box{.x0 = x0, .y0 = y0, .x1 = x1, .y1 = y1};
         ASSERT_EQ(with_table.clear(box), !any);
         ASSERT_EQ(without_table.clear(box), !any);
+    }
+}
+
+TEST(RowsWithin, SteppedRowsAreRowWithinOnEveryRow) {
+    // The stepped half-width against row_within's square root, row by row, for
+    // lights inside and outside boxes of every shape and reaches from 0 up.
+    std::mt19937 rng(3);
+    std::uniform_int_distribution<int> coordinate(-40, 80), size(0, 60);
+    std::uniform_int_distribution<std::int64_t> reach(-1, 5000);
+    for (int trial = 0; trial < 20000; ++trial) {
+        const int x0 = coordinate(rng), y0 = coordinate(rng);
+        const Box box{.x0 = x0, .y0 = y0, .x1 = x0 + size(rng), .y1 = y0 + size(rng)};
+        const PixelLocation from{.x = coordinate(rng), .y = coordinate(rng)};
+        const std::int64_t max_d2 = trial % 100 == 0 ? std::numeric_limits<std::int64_t>::max() : reach(rng);
+        detail::RowsWithin rows(box, from, max_d2);
+        for (int y = box.y0; y < box.y1; ++y) {
+            ASSERT_EQ(rows.at(y), detail::row_within(box, from, max_d2, y)) << "trial " << trial << " row " << y;
+        }
     }
 }
 
