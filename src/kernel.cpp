@@ -520,7 +520,9 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
     // Each run's contributions into a line, then added to the cells as bytes. Along
     // a row d^2 falls towards the light's column and rises after it, so the steps'
     // cursor only ever moves one way in each half.
-    std::vector<Color> line(static_cast<std::size_t>(box.x1 - box.x0));
+    thread_local std::vector<Color> line;  // each thread's, kept: a faint light's rows are short
+    const auto width = static_cast<std::size_t>(box.x1 - box.x0);
+    if (line.size() < width) line.resize(width);
     if (plan->whole_reach) {
         accumulate(WholeReach{}, plan, prepared, box, acc, line, stats);
         stats.clear_boxes += stats.lit;

@@ -344,10 +344,11 @@ void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& w
             errors[0] = std::current_exception();
         }
         const std::size_t limit = parked_thread_limit();
-        spin_until([&] { return call.running.load(std::memory_order_acquire) == 0; }, kCallerSpin);
+        const auto finished = [&call] { return call.running.load(std::memory_order_acquire) == 0; };
+        spin_until(finished, kCallerSpin);
         pthread_mutex_lock(&g_mutex);
         call.waiting = true;
-        while (call.running.load(std::memory_order_relaxed) > 0) pthread_cond_wait(&call.done, &g_mutex);
+        while (!finished()) pthread_cond_wait(&call.done, &g_mutex);
         Worker* leaving = park_locked(crew, limit);
         pthread_mutex_unlock(&g_mutex);
         join_all(leaving);

@@ -172,9 +172,9 @@ Window blocked(SweepModel model, std::int64_t c, std::int64_t k) {
     return {{2 * k - 1, 2 * c + 1}, {2 * k + 1, 2 * c - 1}};
 }
 
-// The lists an octant sweep works in, kept from one octant to the next so that a
-// light's eight sweeps allocate them once (a faint light's octants are a few
-// steps long, and their allocations would cost as much as their steps).
+// The lists an octant sweep works in, kept from one octant to the next and from
+// one light to the next (a faint light's octants are a few steps long, and
+// allocating the lists would cost as much as the steps).
 struct SweepLists {
     std::vector<Window> windows, next;
     std::vector<WindowPixels> pixels, next_pixels;  // windows[k]'s and next[k]'s (the centres' sweep)
@@ -572,7 +572,9 @@ namespace {
 void sweep_octants(const ObstacleMap& obstacles, PixelLocation light, Box box, std::int64_t max_d2,
                    SweepModel model, VisibilityMask& lit, SweepCounts& counts, CoverageSink* coverage = nullptr) {
     VisibilityMask columns(Box{box.y0, box.x0, box.y1, box.x1});
-    SweepLists lists;
+    // Kept by each thread from one sweep to the next (a faint light's eight sweeps
+    // are short enough that allocating the lists anew would be a good part of them).
+    thread_local SweepLists lists;
     if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) lit.set(light.x, light.y);
     // The light's row belongs to the octants going down (sy = 1), its column to
     // those going right (sx = 1), the diagonals to the x-major ones.
