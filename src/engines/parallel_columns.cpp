@@ -107,25 +107,48 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             lighting[t] = piece(p);
             const Box columns = piece_box(p);
             const auto buffer = std::move(buffers[p]);  // freed once its columns are shaded
+            // Every light once, from this thread's offset. A light whose setup another
+            // thread is building is passed over and tried again on the next pass
+            // (waiting for it would put this thread to sleep, and waking it costs
+            // more than lighting another light); when every light left is being
+            // built elsewhere, the thread waits for the first.
+            std::vector<std::size_t> left;
             for (std::size_t k = 0; k < count; ++k) {
                 const std::size_t i = (first + k) % count;
                 if (boxes[i].intersect(columns).empty()) {
                     progress.advance();
-                    continue;
+                } else {
+                    left.push_back(i);
                 }
-                const LightSetup* setup;
-                {
-                    PthreadMutex::Lock lock(setups[i].mutex);
-                    if (!setups[i].built) {
-                        setups[i].setup = job.kernel.plan(job.lights[i], per_thread[t]);
-                        setups[i].built = true;
-                    }
-                    setup = setups[i].setup.get();
+            }
+            const auto add = [&](std::size_t i, PthreadMutex::Lock& lock) {
+                if (!setups[i].built) {
+                    setups[i].setup = job.kernel.plan(job.lights[i], per_thread[t]);
+                    setups[i].built = true;
                 }
+                const LightSetup* setup = setups[i].setup.get();
+                lock.unlock();
                 job.kernel.light(job.lights[i], setup, columns, *buffer, per_thread[t]);
                 progress.advance();
-                PthreadMutex::Lock lock(setups[i].mutex);
+                PthreadMutex::Lock done(setups[i].mutex);
                 if (--setups[i].users == 0) setups[i].setup.reset();
+            };
+            while (!left.empty()) {
+                std::vector<std::size_t> busy;
+                for (const std::size_t i : left) {
+                    PthreadMutex::Lock lock(setups[i].mutex, std::try_to_lock);
+                    if (!lock.owns()) {
+                        busy.push_back(i);
+                        continue;
+                    }
+                    add(i, lock);
+                }
+                if (busy.size() == left.size()) {
+                    PthreadMutex::Lock lock(setups[busy.front()].mutex);
+                    add(busy.front(), lock);
+                    busy.erase(busy.begin());
+                }
+                left = std::move(busy);
             }
             shade_reached(job, *buffer, boxes, columns, out);
             ++taken[t];

@@ -90,6 +90,11 @@ public:
         Lock(const Lock&) = delete;
         Lock& operator=(const Lock&) = delete;
         bool owns() const { return owns_; }
+        // Releases the mutex early (the guard then owns nothing).
+        void unlock() {
+            if (owns_) pthread_mutex_unlock(&mutex_);
+            owns_ = false;
+        }
 
     private:
         pthread_mutex_t& mutex_;
