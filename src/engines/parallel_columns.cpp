@@ -108,10 +108,9 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             const Box columns = piece_box(p);
             const auto buffer = std::move(buffers[p]);  // freed once its columns are shaded
             // Every light once, from this thread's offset. A light whose setup another
-            // thread is building is passed over and tried again on the next pass
-            // (waiting for it would put this thread to sleep, and waking it costs
-            // more than lighting another light); when every light left is being
-            // built elsewhere, the thread waits for the first.
+            // thread is building is passed over and come back to (waiting for it
+            // would put this thread to sleep, and waking it costs more than lighting
+            // another light).
             std::vector<std::size_t> left;
             for (std::size_t k = 0; k < count; ++k) {
                 const std::size_t i = (first + k) % count;
@@ -133,23 +132,8 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                 PthreadMutex::Lock done(setups[i].mutex);
                 if (--setups[i].users == 0) setups[i].setup.reset();
             };
-            while (!left.empty()) {
-                std::vector<std::size_t> busy;
-                for (const std::size_t i : left) {
-                    PthreadMutex::Lock lock(setups[i].mutex, std::try_to_lock);
-                    if (!lock.owns()) {
-                        busy.push_back(i);
-                        continue;
-                    }
-                    add(i, lock);
-                }
-                if (busy.size() == left.size()) {
-                    PthreadMutex::Lock lock(setups[busy.front()].mutex);
-                    add(busy.front(), lock);
-                    busy.erase(busy.begin());
-                }
-                left = std::move(busy);
-            }
+            visit_passing_over_held(
+                std::move(left), [&](std::size_t i) -> PthreadMutex& { return setups[i].mutex; }, add);
             shade_reached(job, *buffer, boxes, columns, out);
             ++taken[t];
             progress.advance();

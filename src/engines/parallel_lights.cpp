@@ -100,29 +100,14 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
                 if (++bands[b].visits == all_sweeps) shade_reached(job, *shared, boxes, rows, out);
                 progress.advance();
             };
-            // Every band once, starting at this thread's part of the image. A band
-            // held by another thread is passed over and tried again on the next
-            // pass; when every band left is held, the thread waits for the first.
-            std::vector<std::size_t> left(band_count);
+            // Every band once, starting at this thread's part of the image; a band
+            // another thread holds is passed over and come back to.
+            std::vector<std::size_t> order(band_count);
             const std::size_t start = band_count * t / threads;
-            for (std::size_t k = 0; k < band_count; ++k) left[k] = (start + k) % band_count;
-            while (!left.empty()) {
-                std::vector<std::size_t> held;
-                for (const std::size_t b : left) {
-                    PthreadMutex::Lock lock(bands[b].mutex, std::try_to_lock);
-                    if (!lock.owns()) {
-                        held.push_back(b);
-                        continue;
-                    }
-                    add_group(b);
-                }
-                if (held.size() == left.size()) {
-                    PthreadMutex::Lock lock(bands[held.front()].mutex);
-                    add_group(held.front());
-                    held.erase(held.begin());
-                }
-                left = std::move(held);
-            }
+            for (std::size_t k = 0; k < band_count; ++k) order[k] = (start + k) % band_count;
+            visit_passing_over_held(
+                std::move(order), [&](std::size_t b) -> PthreadMutex& { return bands[b].mutex; },
+                [&](std::size_t b, PthreadMutex::Lock&) { add_group(b); });
         }
     }, share);
     for (const RenderStats& s : per_thread) add_counts(stats, s);

@@ -9,6 +9,8 @@
 #include <functional>
 #include <mutex>  // std::try_to_lock_t
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace raycaster::detail {
 
@@ -104,5 +106,31 @@ public:
 private:
     pthread_mutex_t mutex_;
 };
+
+// Calls visit(item, lock) once for every item of `items`, each while holding
+// mutex_of(item) (visit may release the lock early): an item whose mutex another
+// thread holds is passed over and tried again on the next pass, so that the
+// thread works on something else instead of sleeping; when every item left is
+// held elsewhere, it waits for the first.
+template <class MutexOf, class Visit>
+void visit_passing_over_held(std::vector<std::size_t> items, MutexOf&& mutex_of, Visit&& visit) {
+    while (!items.empty()) {
+        std::vector<std::size_t> held;
+        for (const std::size_t item : items) {
+            PthreadMutex::Lock lock(mutex_of(item), std::try_to_lock);
+            if (!lock.owns()) {
+                held.push_back(item);
+                continue;
+            }
+            visit(item, lock);
+        }
+        if (held.size() == items.size()) {
+            PthreadMutex::Lock lock(mutex_of(held.front()));
+            visit(held.front(), lock);
+            held.erase(held.begin());
+        }
+        items = std::move(held);
+    }
+}
 
 }  // namespace raycaster::detail
