@@ -28,9 +28,19 @@ struct Call;
 // workers. Waking a sleeping thread costs 35-70 us on a VM whose other core went
 // idle (measured here: the wake-up IPI and the idle vCPU's return), against
 // renders of 0.2-3 ms, so a pool of sleepers cannot give two threads their
-// speedup; OpenMP's and TBB's workers spin the same way, and longer.
+// speedup; OpenMP's and TBB's workers spin the same way, and longer. A call with
+// more threads than cores does not spin at all: there a spinner takes a core
+// from a thread with work (measured under ctest -j2 on 2 cores: the engines'
+// agreement test, which runs up to dozens of threads, took 23.6 s when every call
+// spun and 14.5 s when only calls of up to 2 threads do).
 constexpr std::chrono::microseconds kWorkerSpin{1000};
 constexpr std::chrono::microseconds kCallerSpin{2000};
+
+// Whether a call of `count` threads spins: no more threads than cores.
+bool spins(std::size_t count) {
+    static const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+    return count <= cores;
+}
 
 void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -49,7 +59,7 @@ bool spin_until(Ready&& ready, std::chrono::microseconds limit) {
         cpu_relax();
         if (n % 64 == 0) {
             if (clock::now() >= until) return ready();
-            if (n % 1024 == 0) sched_yield();
+            if (n % 256 == 0) sched_yield();
         }
     }
 }
@@ -62,6 +72,7 @@ struct Worker {
     std::atomic<bool> quit{false};     // set (under g_mutex) only while idle: return from worker_main
     bool sleeping = false;             // in pthread_cond_wait on `wake`; guarded by g_mutex
     bool warm = false;                 // woken to spin for a call about to come; guarded by g_mutex
+    bool spin = true;                  // spin for the next call (its last call had no more threads than cores)
     Worker* next = nullptr;            // the next in a list: parked, or about to be joined
 
     ~Worker() { pthread_cond_destroy(&wake); }
@@ -73,6 +84,7 @@ struct Call {
     // Workers still in work(i): changed under g_mutex, read without it while the
     // caller spins (the caller then takes g_mutex before the Call goes away).
     std::atomic<std::size_t> running{0};
+    bool spin = true;                                // spins(the call's thread count)
     bool waiting = false;                            // the caller sleeps on `done`; guarded by g_mutex
     pthread_cond_t done = PTHREAD_COND_INITIALIZER;  // signalled, under g_mutex, when running reaches 0
 
@@ -91,7 +103,7 @@ Call* next_call(Worker& self) {
     const auto ready = [&] {
         return self.call.load(std::memory_order_acquire) != nullptr || self.quit.load(std::memory_order_acquire);
     };
-    while (!spin_until(ready, kWorkerSpin)) {
+    while (!spin_until(ready, self.spin ? kWorkerSpin : std::chrono::microseconds{0})) {
         pthread_mutex_lock(&g_mutex);
         bool warmed = false;
         while (!ready() && !warmed) {
@@ -100,6 +112,7 @@ Call* next_call(Worker& self) {
             self.sleeping = false;
             warmed = std::exchange(self.warm, false);
         }
+        self.spin = self.spin || warmed;
         pthread_mutex_unlock(&g_mutex);
     }
     return self.call.load(std::memory_order_acquire);
@@ -115,6 +128,7 @@ void* worker_main(void* arg) {
             call->errors[i] = std::current_exception();
         }
         pthread_mutex_lock(&g_mutex);
+        self.spin = call->spin;
         self.call.store(nullptr, std::memory_order_relaxed);
         if (call->running.fetch_sub(1, std::memory_order_acq_rel) == 1 && call->waiting) {
             pthread_cond_signal(&call->done);
@@ -253,6 +267,7 @@ std::size_t parked_thread_limit() {
 }
 
 void warm_pooled_threads(std::size_t count) {
+    if (!spins(count + 1)) return;  // a call that will not spin
     pthread_mutex_lock(&g_mutex);
     for (Worker* w = g_parked; w && count > 0; w = w->next, --count) {
         if (!w->sleeping) continue;
@@ -329,7 +344,7 @@ void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& w
             errors[0] = std::current_exception();
         }
     } else {
-        Call call{.work = work, .errors = errors};
+        Call call{.work = work, .errors = errors, .running = {}, .spin = spins(count)};
         pthread_mutex_lock(&g_mutex);
         call.running.store(crew.size(), std::memory_order_relaxed);
         for (std::size_t k = 0; k < crew.size(); ++k) {
@@ -345,7 +360,7 @@ void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& w
         }
         const std::size_t limit = parked_thread_limit();
         const auto finished = [&call] { return call.running.load(std::memory_order_acquire) == 0; };
-        spin_until(finished, kCallerSpin);
+        if (call.spin) spin_until(finished, kCallerSpin);
         pthread_mutex_lock(&g_mutex);
         call.waiting = true;
         while (!finished()) pthread_cond_wait(&call.done, &g_mutex);

@@ -50,13 +50,16 @@ void set_thread_create_for_testing(ThreadCreateFn create);
 void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& work,
                     const std::function<std::string(std::size_t)>& share = {});
 
-// A worker whose share is done spins for about a millisecond, ready for the next
-// call, before it sleeps; a caller whose own share is done spins for its workers
-// up to two milliseconds before it sleeps (waking a sleeping thread costs tens of
-// microseconds on a VM, against calls of a fraction of a millisecond).
+// In a call of no more threads than cores, a worker whose share is done spins for
+// about a millisecond, ready for the next call, before it sleeps, and a caller
+// whose own share is done spins for its workers up to two milliseconds before it
+// sleeps (waking a sleeping thread costs tens of microseconds on a VM, against
+// calls of a fraction of a millisecond). A call of more threads than cores does
+// not spin: there a spinner would keep a core from a thread with work.
 //
 // Wakes up to `count` parked workers that sleep, so that they are spinning when a
-// call comes moments later (render() calls it before its serial preparation).
+// call of count + 1 threads comes moments later (render() calls it before its
+// serial preparation); nothing when such a call would not spin.
 void warm_pooled_threads(std::size_t count);
 
 // The most workers left parked between calls: max(2, the core count).
