@@ -221,7 +221,7 @@ TEST(RunOnThreads, WorkersAreReusedAcrossCalls) {
 TEST(RunOnThreads, MoreWorkersThanTheParkedLimitAreJoinedBeforeTheCallReturns) {
     InjectedCreate inject(1000);
     const std::size_t limit = parked_thread_limit();
-    const int before = process_threads();
+    const int before = baseline_threads();
     const std::size_t count = limit + 4;  // limit + 3 workers: 3 more than may stay parked
     std::vector<std::atomic<int>> runs(count);
     run_on_threads(count, [&](std::size_t i) { runs[i].fetch_add(1); });
