@@ -7,11 +7,18 @@
 #include <cstddef>
 #include <cstdint>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace raycaster::detail {
 
 // Transposes a 64 x 64 bit matrix in place: bit c of word r swaps with bit r of
-// word c (blocks of 32, 16, ..., 1 swapped across the diagonal in turn).
-inline void transpose64(std::uint64_t a[64]) {
+// word c. Six rounds, each swapping the off-diagonal blocks of 32, 16, ..., 1 bits
+// across the diagonal: in round j, word k (bit j of k clear) trades its bits
+// selected by ~m with the bits m of word k + j. With SSE2, two words a vector (the
+// rounds of j >= 2 pair neighbouring words; round 1 gathers the even and odd ones).
+inline void transpose64_scalar(std::uint64_t a[64]) {
     std::uint64_t m = 0x00000000FFFFFFFFull;
     for (int j = 32; j != 0; j >>= 1, m ^= (m << j)) {
         for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
@@ -20,6 +27,50 @@ inline void transpose64(std::uint64_t a[64]) {
             a[k] ^= t << j;
         }
     }
+}
+
+#ifdef __SSE2__
+namespace bits_detail {
+
+// One round: t = ((lo >> j) ^ hi) & m; hi ^= t; lo ^= t << j.
+inline void swap_blocks(__m128i& lo, __m128i& hi, int j, __m128i m) {
+    const __m128i t = _mm_and_si128(_mm_xor_si128(_mm_srli_epi64(lo, j), hi), m);
+    hi = _mm_xor_si128(hi, t);
+    lo = _mm_xor_si128(lo, _mm_slli_epi64(t, j));
+}
+
+inline __m128i load(const std::uint64_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+inline void store(std::uint64_t* p, __m128i v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+
+}  // namespace bits_detail
+#endif
+
+inline void transpose64(std::uint64_t a[64]) {
+#ifdef __SSE2__
+    using namespace bits_detail;
+    std::uint64_t m = 0x00000000FFFFFFFFull;
+    for (int j = 32; j >= 2; j >>= 1, m ^= (m << j)) {
+        const __m128i mv = _mm_set1_epi64x(static_cast<long long>(m));
+        for (int base = 0; base < 64; base += 2 * j) {
+            for (int k = base; k < base + j; k += 2) {
+                __m128i lo = load(a + k), hi = load(a + k + j);
+                swap_blocks(lo, hi, j, mv);
+                store(a + k, lo);
+                store(a + k + j, hi);
+            }
+        }
+    }
+    const __m128i odd_bits = _mm_set1_epi64x(0x5555555555555555ll);
+    for (int k = 0; k < 64; k += 4) {
+        const __m128i x = load(a + k), y = load(a + k + 2);
+        __m128i even = _mm_unpacklo_epi64(x, y), odd = _mm_unpackhi_epi64(x, y);  // a[k], a[k+2] / a[k+1], a[k+3]
+        swap_blocks(even, odd, 1, odd_bits);
+        store(a + k, _mm_unpacklo_epi64(even, odd));
+        store(a + k + 2, _mm_unpackhi_epi64(even, odd));
+    }
+#else
+    transpose64_scalar(a);
+#endif
 }
 
 // Calls fn(a, b) for each maximal run [a, b) of set bits within [lo, hi) of the

@@ -149,20 +149,26 @@ bool ObstacleMap::mark_solid(const Image& scene, Box run) {
         for (int x = run.x0; x < run.x1;) {
             const int end = std::min(run.x1, (x | 63) + 1);  // the end of x's word
             std::uint64_t word = 0;
-            while (x < end) {
 #if defined(__x86_64__) || defined(__i386__)
-                // Sixteen at a time wherever they fit in the word.
-                if (wide && x + 16 <= end) {
-                    word |= std::uint64_t{solid16(px + x)} << (x & 63);
-                    x += 16;
-                    continue;
-                }
+            if (wide) {
+                // Sixteen at a time from x's group of sixteen (aligned in the row) as
+                // long as the group lies in the row, the cells outside [x, end)
+                // masked off; the row's last partial group one by one.
+                const int last_group = width_ & ~15;  // groups at or past it overrun the row
+                int g = x & ~15;
+                for (; g < end && g < last_group; g += 16) word |= std::uint64_t{solid16(px + g)} << (g & 63);
+                for (int k = std::max(g, x); k < end; ++k) word |= std::uint64_t{is_obstacle(px[k])} << (k & 63);
+                const std::uint64_t from = ~std::uint64_t{0} << (x & 63);
+                const std::uint64_t to = ~std::uint64_t{0} >> (63 - ((end - 1) & 63));
+                word &= from & to;
+            } else
 #endif
-                word |= std::uint64_t{is_obstacle(px[x])} << (x & 63);
-                ++x;
+            {
+                for (int k = x; k < end; ++k) word |= std::uint64_t{is_obstacle(px[k])} << (k & 63);
             }
             bits[static_cast<std::size_t>(end - 1) >> 6] |= word;
             found |= word;
+            x = end;
         }
     }
     return found != 0;
@@ -241,6 +247,17 @@ PreparedLight prepare_light(const Light& light, Box image) {
         p.max_d2 = far_d2;
     } else {  // visible_at(lo) and !visible_at(hi): bisect for the last visible d^2
         std::int64_t lo = 0, hi = far_d2;
+        // The rule in real numbers puts it at strength * ln(brightest); float
+        // rounding moves it only a little, so a bracket a few steps either side
+        // usually holds it (each test is checked: a miss only widens the search).
+        const double guess = light.strength * std::log(static_cast<double>(brightest));
+        if (guess >= 0 && guess < static_cast<double>(far_d2)) {
+            const auto g = static_cast<std::int64_t>(guess);
+            const std::int64_t slack = 2 + g / (std::int64_t{1} << 20);
+            const std::int64_t a = std::max<std::int64_t>(0, g - slack), b = std::min(far_d2, g + slack);
+            if (visible_at(a)) lo = a;
+            if (!visible_at(b)) hi = b;
+        }
         while (hi - lo > 1) {
             const std::int64_t mid = lo + (hi - lo) / 2;
             (visible_at(mid) ? lo : hi) = mid;
@@ -316,7 +333,10 @@ struct CourseKernel::Rule2 {
         Color color;                      // steps only: a table holds only the falloff factor
         double strength = 0;
         std::int64_t max_d2 = -1;
-        std::once_flag built;
+        // Built once, by the first thread that asks (not std::call_once: glibc's
+        // ends every first call with a futex wake, a system call per render).
+        std::atomic<bool> built{false};
+        std::mutex building;
         std::vector<float> falloff;          // table: falloff(d2, strength) for d2 <= max_d2
         std::optional<FalloffSteps> steps;   // steps
 
@@ -341,7 +361,13 @@ struct CourseKernel::Rule2 {
     Shared* find(Rule2Path path, const Light& light, std::int64_t max_d2) const {
         for (const auto& t : shared) {
             if (!t->serves(path, light) || t->max_d2 < max_d2) continue;
-            std::call_once(t->built, [&] { t->build(); });
+            if (!t->built.load(std::memory_order_acquire)) {
+                const std::lock_guard<std::mutex> lock(t->building);
+                if (!t->built.load(std::memory_order_relaxed)) {
+                    t->build();  // a throw leaves it unbuilt, for the next caller
+                    t->built.store(true, std::memory_order_release);
+                }
+            }
             return t.get();
         }
         return nullptr;
@@ -415,9 +441,12 @@ std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& pr
     switch (path) {
         case Rule2Path::table:
             plan->by_d2.resize(static_cast<std::size_t>(prepared.max_d2) + 1);
+            if (shared) {
+                contributions(light.color, shared->falloff.data(), plan->by_d2.size(), plan->by_d2.data());
+                break;
+            }
             for (std::int64_t d2 = 0; d2 <= prepared.max_d2; ++d2) {
-                const float k = shared ? shared->falloff[static_cast<std::size_t>(d2)] : falloff(d2, light.strength);
-                plan->by_d2[static_cast<std::size_t>(d2)] = contribution(light.color, k);
+                plan->by_d2[static_cast<std::size_t>(d2)] = contribution(light.color, falloff(d2, light.strength));
             }
             break;
         case Rule2Path::steps:
@@ -559,6 +588,82 @@ void shade_channels(std::uint8_t* light, const std::uint8_t* scene, std::size_t 
     }
 }
 
+namespace {
+
+#ifdef __SSE2__
+// min(c * k, 255) in float for sixteen factors, four a vector, truncated by
+// cvttps2dq (the values lie in [0, 255], where it agrees with the scalar
+// conversion) and packed to sixteen bytes.
+inline __m128i scaled_bytes(__m128 c, const float* k) {
+    const __m128 cap = _mm_set1_ps(255.0f);
+    __m128i q[4];
+    for (std::size_t j = 0; j < 4; ++j) q[j] = _mm_cvttps_epi32(_mm_min_ps(_mm_mul_ps(c, _mm_loadu_ps(k + 4 * j)), cap));
+    return _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3]));
+}
+#endif
+
+#if defined(__SSE2__) && (defined(__x86_64__) || defined(__i386__))
+// The byte shuffle that puts channel `channel` of pixels 0..15 (one vector) into
+// output vector `part` of the 48 interleaved bytes: byte p of the part is byte
+// 16 part + p of the pixels, pixel (16 part + p) / 3's channel (16 part + p) % 3.
+struct Interleave {
+    alignas(16) std::int8_t index[3][3][16];  // [part][channel][byte]
+    constexpr Interleave() : index{} {
+        for (int part = 0; part < 3; ++part) {
+            for (int channel = 0; channel < 3; ++channel) {
+                for (int p = 0; p < 16; ++p) {
+                    const int q = 16 * part + p;
+                    index[part][channel][p] = static_cast<std::int8_t>(q % 3 == channel ? q / 3 : -1);
+                }
+            }
+        }
+    }
+};
+constexpr Interleave kInterleave;
+
+// Sixteen pixels a step, their channels interleaved by SSSE3's byte shuffle.
+__attribute__((target("ssse3"))) std::size_t contributions_ssse3(Color color, const float* k, std::size_t n,
+                                                                 Color* out) {
+    const __m128 c[3] = {_mm_set1_ps(static_cast<float>(color.r)), _mm_set1_ps(static_cast<float>(color.g)),
+                         _mm_set1_ps(static_cast<float>(color.b))};
+    auto* bytes = reinterpret_cast<std::uint8_t*>(out);
+    std::size_t i = 0;
+    for (; i + 16 <= n; i += 16) {
+        const __m128i ch[3] = {scaled_bytes(c[0], k + i), scaled_bytes(c[1], k + i), scaled_bytes(c[2], k + i)};
+        for (int part = 0; part < 3; ++part) {
+            __m128i v = _mm_setzero_si128();
+            for (int channel = 0; channel < 3; ++channel) {
+                const __m128i index =
+                    _mm_load_si128(reinterpret_cast<const __m128i*>(kInterleave.index[part][channel]));
+                v = _mm_or_si128(v, _mm_shuffle_epi8(ch[channel], index));
+            }
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(bytes + 3 * i + 16 * static_cast<std::size_t>(part)), v);
+        }
+    }
+    return i;
+}
+#endif
+
+}  // namespace
+
+bool contributions_vectorised() {
+#if defined(__SSE2__) && (defined(__x86_64__) || defined(__i386__))
+    static const bool yes = __builtin_cpu_supports("ssse3");
+    return yes;
+#else
+    return false;
+#endif
+}
+
+void contributions(Color color, const float* k, std::size_t n, Color* out) {
+    static_assert(sizeof(Color) == 3, "Color is three packed bytes");
+    std::size_t i = 0;
+#if defined(__SSE2__) && (defined(__x86_64__) || defined(__i386__))
+    if (contributions_vectorised()) i = contributions_ssse3(color, k, n, out);
+#endif
+    for (; i < n; ++i) out[i] = contribution(color, k[i]);
+}
+
 void CourseKernel::shade(const LightBuffer& buffer, Box region, Image& out) const {
     // The buffer is `out` itself (make_buffer): each pixel's light becomes its colour.
     (void)buffer;
@@ -593,6 +698,7 @@ void add_counts(RenderStats& a, const RenderStats& b) {
     a.sweep_windows += b.sweep_windows;
     a.sweep_runs += b.sweep_runs;
     a.sweep_cells += b.sweep_cells;
+    a.sweep_clear_quadrants += b.sweep_clear_quadrants;
     a.coverage_full += b.coverage_full;
     a.coverage_empty += b.coverage_empty;
     a.coverage_partial += b.coverage_partial;

@@ -398,6 +398,12 @@ void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box,
 // channels of a row of pixels (sixteen at a time where SSE2 is there).
 void shade_channels(std::uint8_t* light, const std::uint8_t* scene, std::size_t n);
 
+// Rule 2's second half for many factors: out[i] = contribution(color, k[i]) for
+// i < n, with 0 <= k[i] <= 1; sixteen at a time where the CPU has SSSE3 (then
+// contributions_vectorised() is true), else one by one.
+void contributions(Color color, const float* k, std::size_t n, Color* out);
+bool contributions_vectorised();
+
 // Adds b's counters into a (the timings and thread count are left alone).
 void add_counts(RenderStats& a, const RenderStats& b);
 

@@ -18,7 +18,7 @@ NUMERIC = {
     "seconds",
     "pixels_per_second", "differing_fraction", "threads_started", "pairs_considered", "obstacle_pixels",
     "culled_by_radius", "saturated", "adjacent", "clear_boxes", "lit", "walks", "steps", "shadowed",
-    "sweep_steps", "sweep_windows", "sweep_runs", "sweep_cells",
+    "sweep_steps", "sweep_windows", "sweep_runs", "sweep_cells", "sweep_clear_quadrants",
     "prepare_seconds", "light_seconds", "shade_seconds", "elements", "sum", "expected",
 }
 

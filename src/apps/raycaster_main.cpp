@@ -234,6 +234,7 @@ void print_stats(const RenderStats& s, const EndToEnd& e, std::ostream& out) {
         << "  windows          " << s.sweep_windows << "\n"
         << "  runs             " << s.sweep_runs << "\n"
         << "  cells            " << s.sweep_cells << "\n"
+        << "  clear quadrants  " << s.sweep_clear_quadrants << "\n"
         << "coverage full      " << s.coverage_full << "\n"
         << "  empty            " << s.coverage_empty << "\n"
         << "  partial          " << s.coverage_partial << "\n";

@@ -97,8 +97,8 @@ const std::vector<std::string> kSweepColumns = {
     "sweep", "scene", "renderer", "engine", "width", "height", "lights", "layout", "density", "obstacle_fraction",
     "strength", "threads", "column_chunk", "rep", "seconds", "pixels_per_second", "differing_fraction", "threads_started",
     "pairs_considered", "obstacle_pixels", "culled_by_radius", "saturated", "adjacent", "clear_boxes", "lit",
-    "walks", "steps", "shadowed", "sweep_steps", "sweep_windows", "sweep_runs", "sweep_cells", "coverage_full",
-    "coverage_empty", "coverage_partial", "prepare_seconds",
+    "walks", "steps", "shadowed", "sweep_steps", "sweep_windows", "sweep_runs", "sweep_cells",
+    "sweep_clear_quadrants", "coverage_full", "coverage_empty", "coverage_partial", "prepare_seconds",
     "light_seconds", "shade_seconds", "seed"};
 
 // One thing to time on a configuration: a library engine or a peer.
@@ -168,12 +168,13 @@ std::vector<std::string> row_of(const SceneConfig& c, const Image& scene, double
         };
         counts({static_cast<std::uint64_t>(s.threads), s.pairs_considered, s.obstacle_pixels, s.culled_by_radius,
                 s.saturated, s.adjacent, s.clear_boxes, s.lit, s.walks, s.steps, s.shadowed, s.sweep_steps,
-                s.sweep_windows, s.sweep_runs, s.sweep_cells, s.coverage_full, s.coverage_empty, s.coverage_partial});
+                s.sweep_windows, s.sweep_runs, s.sweep_cells, s.sweep_clear_quadrants, s.coverage_full,
+                s.coverage_empty, s.coverage_partial});
         r.push_back(csv_number(s.prepare_seconds));
         r.push_back(csv_number(s.light_seconds));
         r.push_back(csv_number(s.shade_seconds));
     } else {
-        r.insert(r.end(), 21, "");  // a peer outside the library has no counters
+        r.insert(r.end(), 22, "");  // a peer outside the library has no counters
     }
     r.push_back(c.scene_file.empty() ? std::to_string(seed) : "");
     return r;

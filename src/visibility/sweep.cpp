@@ -16,23 +16,6 @@ VisibilityMask::VisibilityMask(Box box) : box_(box.empty() ? Box{} : box) {
     words_ = ZeroedArray<std::uint64_t>(row_bits_ / 64 * static_cast<std::size_t>(box_.y1 - box_.y0));
 }
 
-void VisibilityMask::set_run(int y, int x0, int x1) {
-    if (x0 >= x1) return;
-    std::uint64_t* row = words_.data() + static_cast<std::size_t>(y - box_.y0) * (row_bits_ >> 6);
-    const auto a = static_cast<std::size_t>(x0 - box_.x0), b = static_cast<std::size_t>(x1 - box_.x0);  // [a, b)
-    const std::size_t wa = a >> 6, wb = (b - 1) >> 6;
-    const std::uint64_t first = ~std::uint64_t{0} << (a & 63);
-    const std::uint64_t last = ~std::uint64_t{0} >> (63 - ((b - 1) & 63));
-    if (wa == wb) {
-        row[wa] |= first & last;
-        return;
-    }
-    row[wa] |= first;
-    for (std::size_t w = wa + 1; w < wb; ++w) row[w] = ~std::uint64_t{0};
-    row[wb] |= last;
-}
-
-
 void VisibilityMask::merge_transposed(const VisibilityMask& t) {
     const std::size_t t_words = t.row_bits_ >> 6, words = row_bits_ >> 6;
     const std::size_t t_rows = static_cast<std::size_t>(t.box_.y1 - t.box_.y0);  // = this width
@@ -462,12 +445,13 @@ private:
     }
 
     // Removes from the windows the slopes blocked by the solid cells of step c.
+    // Windows stay where they are until one is cut (most steps cut none); from
+    // then on the step's windows are rebuilt in next_.
     void cut(std::int64_t c) {
         if (axis_open_ && solid(c, 0)) axis_open_ = false;
-        next_.clear();
-        next_pixels_.clear();
+        bool rebuilt = false;
         for (std::size_t index = 0; index < windows_.size(); ++index) {
-            const Window& w = windows_[index];
+            const Window w = windows_[index];
             const WindowPixels p = pixels_[index];
             // Candidate cells: k with k / (c + 1) < hi and (k + 1) / c > lo for the
             // course, widened by one for exact's half-cell offsets; each solid one
@@ -490,18 +474,25 @@ private:
                 if (!(cell.lo < w.hi)) break;     // this and every later cell lies above the window
                 if (!(from < cell.hi)) continue;  // below what is left of the window
                 ++counts_.cells;
+                if (!rebuilt) {  // the windows before this one, untouched
+                    next_.assign(windows_.begin(), windows_.begin() + static_cast<std::ptrdiff_t>(index));
+                    next_pixels_.assign(pixels_.begin(), pixels_.begin() + static_cast<std::ptrdiff_t>(index));
+                    rebuilt = true;
+                }
                 cut_any = true;
                 if (from <= cell.lo) keep({from, cell.lo});
                 from = cell.hi;
                 open = from <= w.hi;
                 if (!open) break;
             }
+            if (!rebuilt) continue;  // untouched, and so is every window before it
             if (!cut_any) {
                 keep(w, p);  // untouched: its pixels carry on
             } else if (open) {
                 keep({from, w.hi});
             }
         }
+        if (!rebuilt) return;
         windows_.swap(next_);
         pixels_.swap(next_pixels_);
     }
@@ -560,11 +551,46 @@ void add_sweep_counts(RenderStats& stats, const SweepCounts& counts) {
     stats.sweep_windows += counts.windows;
     stats.sweep_runs += counts.runs;
     stats.sweep_cells += counts.cells;
+    stats.sweep_clear_quadrants += counts.clear_quadrants;
     stats.walks += counts.walks;
     stats.steps += counts.walk_steps;
 }
 
 namespace {
+
+// The quadrant of directions (sx, sy) seen from `light` (its row and column
+// included), within `box` and the light's reach: if no obstacle lies in it, nor in
+// the pixel around it that a walk may test (walk.hpp; an exact segment stays
+// inside), every pixel of it is lit under either model. Sets them in `lit` and
+// returns true then; returns false, setting nothing, otherwise.
+bool light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int sx, int sy, Box box,
+                    std::int64_t max_d2, VisibilityMask& lit) {
+    const std::int64_t reach = integer_sqrt(max_d2);
+    const auto span = [reach](int at, int s, int lo, int hi) {  // [at, at + s reach] within [lo, hi)
+        const std::int64_t far = at + s * reach;
+        return s > 0 ? std::pair<int, int>{std::max(at, lo), static_cast<int>(std::min<std::int64_t>(far + 1, hi))}
+                     : std::pair<int, int>{static_cast<int>(std::max<std::int64_t>(far, lo)), std::min(at + 1, hi)};
+    };
+    const auto [x0, x1] = span(light.x, sx, box.x0, box.x1);
+    const auto [y0, y1] = span(light.y, sy, box.y0, box.y1);
+    if (x0 >= x1 || y0 >= y1) return false;  // the box lies beside this quadrant: nothing to light
+    // The walks to the quadrant's pixels stay within the box spanned by the light
+    // and the quadrant, grown by one.
+    const Box near{sx > 0 ? light.x - 1 : x0 - 1, sy > 0 ? light.y - 1 : y0 - 1, sx > 0 ? x1 + 1 : light.x + 2,
+                   sy > 0 ? y1 + 1 : light.y + 2};
+    if (!obstacles.clear(near)) return false;
+    // Row by row outward from the light, each within the reach's half-width.
+    std::int64_t half = reach;
+    for (std::int64_t dy = 0; dy <= reach; ++dy) {
+        while (half * half > max_d2 - dy * dy) --half;
+        const std::int64_t y = light.y + sy * dy;
+        if (y < y0 || y >= y1) continue;
+        const std::int64_t a = sx > 0 ? light.x : light.x - half, b = sx > 0 ? light.x + half + 1 : light.x + 1;
+        lit.set_run(static_cast<int>(y), static_cast<int>(std::max<std::int64_t>(a, x0)),
+                    static_cast<int>(std::min<std::int64_t>(b, x1)));
+    }
+    return true;
+}
 
 // The eight octant sweeps of `box` (non-empty) into `lit`, with `coverage` when
 // analytic coverage asks for it; the light's own pixel (no octant holds it) is
@@ -580,6 +606,10 @@ void sweep_octants(const ObstacleMap& obstacles, PixelLocation light, Box box, s
     // those going right (sx = 1), the diagonals to the x-major ones.
     for (int sy : {1, -1}) {
         for (int sx : {1, -1}) {
+            if (coverage == nullptr && light_if_clear(obstacles, light, sx, sy, box, max_d2, lit)) {
+                ++counts.clear_quadrants;
+                continue;
+            }
             for (bool transposed : {false, true}) {
                 const Octant octant{.sx = sx,
                                     .sy = sy,

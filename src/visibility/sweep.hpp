@@ -62,6 +62,7 @@ struct SweepCounts {
     std::uint64_t cells = 0;    // solid cells that cut a window
     std::uint64_t walks = 0;    // course walks for the pixels the sweep cannot decide
     std::uint64_t walk_steps = 0;  // steps taken by those walks
+    std::uint64_t clear_quadrants = 0;  // quadrants lit whole without a sweep: no obstacle near
 };
 
 // One bit per pixel of a box, row-major: which pixels a light reaches.
@@ -114,6 +115,22 @@ VisibilityMask sweep_visibility(const ObstacleMap& obstacles, PixelLocation ligh
 
 // Adds what a sweep did to a render's statistics.
 void add_sweep_counts(RenderStats& stats, const SweepCounts& counts);
+
+inline void VisibilityMask::set_run(int y, int x0, int x1) {
+    if (x0 >= x1) return;
+    std::uint64_t* row = words_.data() + static_cast<std::size_t>(y - box_.y0) * (row_bits_ >> 6);
+    const auto a = static_cast<std::size_t>(x0 - box_.x0), b = static_cast<std::size_t>(x1 - box_.x0);  // [a, b)
+    const std::size_t wa = a >> 6, wb = (b - 1) >> 6;
+    const std::uint64_t first = ~std::uint64_t{0} << (a & 63);
+    const std::uint64_t last = ~std::uint64_t{0} >> (63 - ((b - 1) & 63));
+    if (wa == wb) {
+        row[wa] |= first & last;
+        return;
+    }
+    row[wa] |= first;
+    for (std::size_t w = wa + 1; w < wb; ++w) row[w] = ~std::uint64_t{0};
+    row[wb] |= last;
+}
 
 template <class Fn>
 void VisibilityMask::for_each_run(int y, int from, int to, Fn&& fn) const {

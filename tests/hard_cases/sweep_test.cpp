@@ -82,6 +82,43 @@ void random_scenes(SweepModel model, std::uint64_t seed, int count) {
 
 TEST(Sweep, CourseEqualsTheWalkOnRandomScenes) { random_scenes(SweepModel::course, 11, 3000); }
 
+// A quadrant (the light's row and column included) with no obstacle in it, nor
+// in the pixel around it that a walk may test, is lit without sweeping it. One
+// obstacle near a light of reach 10 in a 41 x 41 scene decides, by hand, which of
+// the four quadrants of the light at (20, 20) count as clear: the quadrant going
+// (sx, sy) spans x from 20 to 20 + 10 sx and y likewise, and the box tested is
+// that grown by one pixel.
+TEST(Sweep, AQuadrantWithNoObstacleNearIsLitWithoutASweep) {
+    struct Case {
+        PixelLocation obstacle;  // x < 0: none
+        std::uint64_t clear;     // quadrants lit without a sweep
+    };
+    const Case cases[] = {
+        {.obstacle = {.x = -1, .y = -1}, .clear = 4},  // nothing anywhere
+        {.obstacle = {.x = 25, .y = 26}, .clear = 3},  // inside (+, +) only
+        {.obstacle = {.x = 19, .y = 31}, .clear = 2},  // beyond the reach, but in the grown boxes of (+, +), (-, +)
+        {.obstacle = {.x = 19, .y = 32}, .clear = 4},  // two rows beyond: outside every grown box
+        {.obstacle = {.x = 25, .y = 19}, .clear = 2},  // one row above the light: (+, -) and (+, +)
+        {.obstacle = {.x = 21, .y = 21}, .clear = 0},  // touching the light's cell: every grown box
+        {.obstacle = {.x = 31, .y = 20}, .clear = 2},  // on the row, just past the reach: (+, +), (+, -)
+    };
+    for (const SweepModel model : {SweepModel::course, SweepModel::exact}) {
+        for (const Case& c : cases) {
+            Image scene(41, 41, kWhite);
+            // A second obstacle far off, so that the map has some (a map with none is clear everywhere).
+            scene.at(0, 0) = kBlack;
+            if (c.obstacle.x >= 0) scene.at(c.obstacle.x, c.obstacle.y) = kBlack;
+            const detail::ObstacleMap map(scene);
+            detail::SweepCounts counts;
+            const std::string what = "obstacle (" + std::to_string(c.obstacle.x) + ", " +
+                                     std::to_string(c.obstacle.y) + ")";
+            ASSERT_EQ(compare(map, {20, 20}, map.bounds(), 100, model, counts, what), 0);
+            EXPECT_EQ(counts.clear_quadrants, c.clear) << what;
+            EXPECT_EQ(counts.steps > 0, c.clear < 4) << what << ": only the other quadrants are swept";
+        }
+    }
+}
+
 // Scenes full of lattice corners that rays pass exactly: checkerboards, sparse
 // grids of single cells, and diagonal lines, up to 160 pixels, so that rays pass
 // many corners and the walk's drift grows. Counts the walks: the test also shows

@@ -43,15 +43,15 @@ function(read_csv file out_header out_rows)
   set(${out_rows} "${rows}" PARENT_SCOPE)
 endfunction()
 
-set(sweep_header "sweep,scene,renderer,engine,width,height,lights,layout,density,obstacle_fraction,strength,threads,column_chunk,rep,seconds,pixels_per_second,differing_fraction,threads_started,pairs_considered,obstacle_pixels,culled_by_radius,saturated,adjacent,clear_boxes,lit,walks,steps,shadowed,sweep_steps,sweep_windows,sweep_runs,sweep_cells,coverage_full,coverage_empty,coverage_partial,prepare_seconds,light_seconds,shade_seconds,seed")
+set(sweep_header "sweep,scene,renderer,engine,width,height,lights,layout,density,obstacle_fraction,strength,threads,column_chunk,rep,seconds,pixels_per_second,differing_fraction,threads_started,pairs_considered,obstacle_pixels,culled_by_radius,saturated,adjacent,clear_boxes,lit,walks,steps,shadowed,sweep_steps,sweep_windows,sweep_runs,sweep_cells,sweep_clear_quadrants,coverage_full,coverage_empty,coverage_partial,prepare_seconds,light_seconds,shade_seconds,seed")
 set(number "^[0-9]+(\\.[0-9]+)?(e[-+][0-9]+)?$")
 
 # Field `index` of a |-separated row.
 function(field row index out)
   string(REPLACE "|" ";" fields "${row}")
   list(LENGTH fields n)
-  if(NOT n EQUAL 39)
-    fail("a row of ${n} fields, expected 39: ${row}")
+  if(NOT n EQUAL 40)
+    fail("a row of ${n} fields, expected 40: ${row}")
   endif()
   list(GET fields ${index} value)
   set(${out} "${value}" PARENT_SCOPE)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "falloff_steps.hpp"
+#include "kernel.hpp"
 #include "raycaster/color.hpp"
 
 namespace raycaster::detail {
@@ -99,6 +100,43 @@ TEST(FalloffSteps, MatchTheRuleWhereLevelsChangeForRandomLights) {
         }
     }
     EXPECT_GT(checked, 1'000'000);
+}
+
+// prepare_light starts its search from strength * ln(brightest): its reach must
+// still end where a plain bisection over the whole range says, for strengths from
+// 1e-2 to 1e12, every brightness and lights anywhere in images of any shape.
+TEST(PrepareLight, ReachEndsAtTheLastLitDistanceForRandomLights) {
+    std::mt19937_64 rng(20261217);
+    std::uniform_int_distribution<int> channel(0, 255);
+    std::uniform_real_distribution<double> log10_strength(-2.0, 12.0);
+    std::uniform_int_distribution<int> side(1, 8192);
+    int reaching = 0, whole = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const Color color{.r = static_cast<std::uint8_t>(channel(rng)), .g = static_cast<std::uint8_t>(channel(rng)),
+                          .b = static_cast<std::uint8_t>(channel(rng))};
+        // Some strengths just where the guess lands on a rounding boundary.
+        double strength = std::pow(10.0, log10_strength(rng));
+        if (trial % 4 == 0) strength = std::round(strength);
+        const int w = side(rng), h = side(rng);
+        Light light;
+        light.color = color;
+        light.strength = strength;
+        light.position = {.x = std::uniform_int_distribution<int>(0, w - 1)(rng),
+                          .y = std::uniform_int_distribution<int>(0, h - 1)(rng)};
+        const PreparedLight p = prepare_light(light, Box{.x0 = 0, .y0 = 0, .x1 = w, .y1 = h});
+        const std::int64_t fx = std::max(light.position.x, w - 1 - light.position.x);
+        const std::int64_t fy = std::max(light.position.y, h - 1 - light.position.y);
+        const std::int64_t far_d2 = fx * fx + fy * fy;
+        const std::uint8_t brightest = std::max({color.r, color.g, color.b});
+        const bool dark = brightest == 0 || scale_channel(brightest, falloff(0, strength)) < 1;
+        const std::int64_t expected = dark ? -1 : last_lit(color, strength, far_d2);
+        ASSERT_EQ(p.max_d2, expected) << "colour " << int{color.r} << "," << int{color.g} << "," << int{color.b}
+                                      << " strength " << strength << " image " << w << "x" << h;
+        reaching += expected > 0 && expected < far_d2 ? 1 : 0;
+        whole += expected == far_d2 ? 1 : 0;
+    }
+    EXPECT_GT(reaching, 10000) << "most reaches end inside the image";
+    EXPECT_GT(whole, 1000) << "and some cover it whole";
 }
 
 }  // namespace

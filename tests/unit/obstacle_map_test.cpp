@@ -1,16 +1,19 @@
 // The obstacle map's bits (src/kernel.hpp) against rule 1 pixel by pixel, the
-// kernel's in-place shading against rule 4 channel by channel, and the radius
+// kernel's in-place shading against rule 4 channel by channel, its table of
+// contributions against rule 2's contribution, and the radius
 // cull's stepped rows against row_within: each is a rule computed a faster way, so
 // each is checked against the rule's own function on inputs that could tell them
 // apart.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
 
+#include "bits.hpp"
 #include "kernel.hpp"
 #include "raycaster/color.hpp"
 #include "raycaster/image.hpp"
@@ -164,6 +167,62 @@ TEST(ShadeChannels, EveryPairOfLightAndSceneValue) {
         for (std::size_t k = 0; k < shaded.size(); ++k) {
             ASSERT_EQ(shaded[k], shade_channel(light[k], scene[k])) << "i " << int{light[k]} << " s " << int{scene[k]}
                                                                     << " in calls of " << chunk;
+        }
+    }
+}
+
+TEST(Contributions, EveryChannelValueAtFactorsWhereTheProductCrossesAnInteger) {
+    // For every channel value c, factors k on both sides of each v / c (where
+    // c * k crosses an integer and truncation changes), plus 0, 1 and random ones,
+    // in calls of every length around the vector step, against contribution().
+    std::mt19937 rng(20261217);
+    std::uniform_real_distribution<float> any(0.0f, 1.0f);
+    std::vector<float> k{0.0f, 1.0f};
+    for (int c = 1; c <= 255; ++c) {
+        for (int v = 1; v <= c; ++v) {
+            const float at = static_cast<float>(v) / static_cast<float>(c);
+            k.push_back(at);
+            k.push_back(std::nextafter(at, 0.0f));
+            if (at < 1.0f) k.push_back(std::nextafter(at, 1.0f));
+        }
+    }
+    for (int n = 0; n < 10000; ++n) k.push_back(any(rng));
+    std::uint64_t checked = 0;
+    for (int c = 0; c <= 255; c += 1) {
+        // Three channels of different values, so that an interleaving slip shows.
+        const Color color{.r = static_cast<std::uint8_t>(c), .g = static_cast<std::uint8_t>(255 - c),
+                          .b = static_cast<std::uint8_t>((c * 7) & 255)};
+        const std::size_t chunk = std::size_t{1} + static_cast<std::size_t>(c) % 40;  // 1 .. 40
+        std::vector<Color> out(k.size());
+        for (std::size_t i = 0; i < k.size(); i += chunk) {
+            detail::contributions(color, k.data() + i, std::min(chunk, k.size() - i), out.data() + i);
+        }
+        for (std::size_t i = 0; i < k.size(); ++i) {
+            ASSERT_EQ(out[i], contribution(color, k[i])) << "colour " << int{color.r} << "," << int{color.g} << ","
+                                                         << int{color.b} << " k " << k[i] << " in calls of " << chunk;
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 10'000'000u);
+#if defined(__x86_64__) || defined(__i386__)
+    EXPECT_EQ(detail::contributions_vectorised(), __builtin_cpu_supports("ssse3") != 0)
+        << "the vector steps are what this CPU checked";
+#endif
+}
+
+TEST(Transpose64, BitCOfWordRBecomesBitROfWordC) {
+    // The definition, bit by bit, on random matrices and on each single bit.
+    std::mt19937_64 rng(20261217);
+    for (int trial = 0; trial < 4096 + 2000; ++trial) {
+        std::uint64_t a[64], t[64];
+        for (auto& word : a) word = trial < 4096 ? 0 : rng();
+        if (trial < 4096) a[trial / 64] = std::uint64_t{1} << (trial % 64);
+        std::copy(std::begin(a), std::end(a), std::begin(t));
+        detail::transpose64(t);
+        for (int r = 0; r < 64; ++r) {
+            for (int c = 0; c < 64; ++c) {
+                ASSERT_EQ((t[c] >> r) & 1u, (a[r] >> c) & 1u) << "trial " << trial << " row " << r << " column " << c;
+            }
         }
     }
 }
