@@ -408,10 +408,20 @@ void add_saturating(Color* cells, const Color* add, std::size_t n) {
     const std::size_t bytes = 3 * n;
     std::size_t i = 0;
 #ifdef __SSE2__
-    for (; i + 16 <= bytes; i += 16) {
-        const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + i));
-        const __m128i y = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(c + i), _mm_adds_epu8(x, y));
+    if (bytes >= 16) {
+        // The last sixteen bytes from the cells as they are now, stored after the
+        // loop: where they overlap its last step they hold the same sums (a byte's
+        // sum depends only on its own two bytes), so no byte is added twice.
+        const std::size_t tail_at = bytes - 16;
+        const __m128i tail = _mm_adds_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + tail_at)),
+                                           _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + tail_at)));
+        for (; i + 16 <= bytes; i += 16) {
+            const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + i));
+            const __m128i y = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i));
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(c + i), _mm_adds_epu8(x, y));
+        }
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(c + tail_at), tail);
+        return;
     }
 #endif
     for (; i < bytes; ++i) c[i] = saturating_add(c[i], a[i]);
@@ -574,12 +584,20 @@ void shade_channels(std::uint8_t* light, const std::uint8_t* scene, std::size_t 
     const auto by_255 = [&](__m128i x) {
         return _mm_srli_epi16(_mm_add_epi16(_mm_add_epi16(x, _mm_srli_epi16(x, 8)), one), 8);
     };
-    for (; k + 16 <= n; k += 16) {
-        const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(light + k));
-        const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(scene + k));
+    const auto shaded = [&](std::size_t at) {
+        const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(light + at));
+        const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(scene + at));
         const __m128i lo = _mm_mullo_epi16(_mm_unpacklo_epi8(i, zero), _mm_unpacklo_epi8(s, zero));
         const __m128i hi = _mm_mullo_epi16(_mm_unpackhi_epi8(i, zero), _mm_unpackhi_epi8(s, zero));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(light + k), _mm_packus_epi16(by_255(lo), by_255(hi)));
+        return _mm_packus_epi16(by_255(lo), by_255(hi));
+    };
+    if (n >= 16) {
+        // The last sixteen channels shaded first, from the light as it is now, and
+        // stored last: where they overlap the loop's last step they are the same.
+        const __m128i tail = shaded(n - 16);
+        for (; k + 16 <= n; k += 16) _mm_storeu_si128(reinterpret_cast<__m128i*>(light + k), shaded(k));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(light + n - 16), tail);
+        return;
     }
 #endif
     for (; k < n; ++k) {
