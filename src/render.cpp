@@ -94,8 +94,12 @@ void validate(const Image& scene, const std::vector<Light>& lights, const Render
 Image render(const Image& scene, const std::vector<Light>& lights, const RenderOptions& options,
              RenderStats* stats) {
     validate(scene, lights, options);
-    // The workers of a parallel engine wake while the scene is prepared (threads.hpp).
-    if (options.engine != Engine::sequential && options.max_threads > 1 && lights.size() > 1) {
+    // The workers of a parallel engine wake while the scene is prepared (threads.hpp):
+    // the light engine runs a thread per light at most, the column engine splits
+    // columns whatever the light count.
+    const bool threaded = (options.engine == Engine::lights && lights.size() > 1) ||
+                          (options.engine == Engine::columns && !lights.empty());
+    if (threaded && options.max_threads > 1) {
         detail::warm_pooled_threads(static_cast<std::size_t>(options.max_threads) - 1);
     }
     // Course shading of point lights with one sample, under course or exact
