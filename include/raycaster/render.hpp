@@ -118,7 +118,8 @@ struct RenderStats {
     std::uint64_t sweep_windows = 0;     // lit windows visited, summed over the steps
     std::uint64_t sweep_runs = 0;        // lit runs emitted
     std::uint64_t sweep_cells = 0;       // solid cells that cut a window
-    std::uint64_t sweep_clear_quadrants = 0;  // quadrants lit whole without a sweep (no obstacle near)
+    std::uint64_t sweep_clear_quadrants = 0;  // quadrants lit whole without a sweep (no obstacle near);
+                                              // per piece under the column engine
     // Analytic coverage (Coverage::analytic), pairs within the light's reach; full and
     // empty are decided by the integer sweep, partial pixels get their area in double.
     std::uint64_t coverage_full = 0;     // open or solid pixels wholly lit (f = 1), as the sweep's lit

@@ -558,13 +558,22 @@ void add_sweep_counts(RenderStats& stats, const SweepCounts& counts) {
 
 namespace {
 
+// What light_if_clear found in a quadrant.
+enum class Quadrant {
+    beside,  // `box` holds none of it: nothing to light, nothing to sweep
+    clear,   // no obstacle near: lit whole
+    swept,   // an obstacle near: its octants must be swept
+};
+
 // The quadrant of directions (sx, sy) seen from `light` (its row and column
-// included), within `box` and the light's reach: if no obstacle lies in it, nor in
-// the pixel around it that a walk may test (walk.hpp; an exact segment stays
-// inside), every pixel of it is lit under either model. Sets them in `lit` and
-// returns true then; returns false, setting nothing, otherwise.
-bool light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int sx, int sy, Box box,
-                    std::int64_t max_d2, VisibilityMask& lit) {
+// included), within `box` and the light's reach. A walk to a pixel tests only
+// cells of the box spanned by the light and the pixel (walk.hpp; an exact segment
+// stays inside it too), so if no obstacle lies in the box spanned by the light and
+// the quadrant, every pixel of the quadrant is lit under either model. The box
+// tested is grown by one pixel as a margin, as for a whole reach (kernel.cpp).
+// Sets those pixels in `lit` when it returns Quadrant::clear, nothing otherwise.
+Quadrant light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int sx, int sy, Box box,
+                        std::int64_t max_d2, VisibilityMask& lit) {
     const std::int64_t reach = integer_sqrt(max_d2);
     const auto span = [reach](int at, int s, int lo, int hi) {  // [at, at + s reach] within [lo, hi)
         const std::int64_t far = at + s * reach;
@@ -573,12 +582,10 @@ bool light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int sx, i
     };
     const auto [x0, x1] = span(light.x, sx, box.x0, box.x1);
     const auto [y0, y1] = span(light.y, sy, box.y0, box.y1);
-    if (x0 >= x1 || y0 >= y1) return false;  // the box lies beside this quadrant: nothing to light
-    // The walks to the quadrant's pixels stay within the box spanned by the light
-    // and the quadrant, grown by one.
+    if (x0 >= x1 || y0 >= y1) return Quadrant::beside;
     const Box near{sx > 0 ? light.x - 1 : x0 - 1, sy > 0 ? light.y - 1 : y0 - 1, sx > 0 ? x1 + 1 : light.x + 2,
                    sy > 0 ? y1 + 1 : light.y + 2};
-    if (!obstacles.clear(near)) return false;
+    if (!obstacles.clear(near)) return Quadrant::swept;
     // Row by row outward from the light, each within the reach's half-width.
     std::int64_t half = reach;
     for (std::int64_t dy = 0; dy <= reach; ++dy) {
@@ -589,7 +596,7 @@ bool light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int sx, i
         lit.set_run(static_cast<int>(y), static_cast<int>(std::max<std::int64_t>(a, x0)),
                     static_cast<int>(std::min<std::int64_t>(b, x1)));
     }
-    return true;
+    return Quadrant::clear;
 }
 
 // The eight octant sweeps of `box` (non-empty) into `lit`, with `coverage` when
@@ -606,9 +613,10 @@ void sweep_octants(const ObstacleMap& obstacles, PixelLocation light, Box box, s
     // those going right (sx = 1), the diagonals to the x-major ones.
     for (int sy : {1, -1}) {
         for (int sx : {1, -1}) {
-            if (coverage == nullptr && light_if_clear(obstacles, light, sx, sy, box, max_d2, lit)) {
-                ++counts.clear_quadrants;
-                continue;
+            if (coverage == nullptr) {
+                const Quadrant q = light_if_clear(obstacles, light, sx, sy, box, max_d2, lit);
+                if (q == Quadrant::clear) ++counts.clear_quadrants;
+                if (q != Quadrant::swept) continue;
             }
             for (bool transposed : {false, true}) {
                 const Octant octant{.sx = sx,
