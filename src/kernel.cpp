@@ -315,7 +315,7 @@ Rule2Path rule2_path(const PreparedLight& prepared, Box receivers) {
 struct CourseSetup final : LightSetup {
     bool whole_reach = false;  // no obstacle near: every pixel within max_d2 is lit
     VisibilityMask lit;        // otherwise the pixels the sweep found lit
-    std::vector<Color> by_d2;  // by_d2[d2] for d2 <= max_d2, or empty
+    std::vector<Color> by_d2;  // by_d2[d2] for d2 <= max_d2 and one black entry after them, or empty
     const FalloffSteps* steps = nullptr;  // the kernel's shared steps, own_steps, or none
     std::optional<FalloffSteps> own_steps;
 };
@@ -450,9 +450,10 @@ std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& pr
     Rule2::Shared* shared = path == Rule2Path::exp ? nullptr : rule2_->find(path, light, prepared.max_d2);
     switch (path) {
         case Rule2Path::table:
-            plan->by_d2.resize(static_cast<std::size_t>(prepared.max_d2) + 1);
+            // One entry more, so that accumulate may read each entry as four bytes.
+            plan->by_d2.resize(static_cast<std::size_t>(prepared.max_d2) + 2);
             if (shared) {
-                contributions(light.color, shared->falloff.data(), plan->by_d2.size(), plan->by_d2.data());
+                contributions(light.color, shared->falloff.data(), plan->by_d2.size() - 1, plan->by_d2.data());
                 break;
             }
             for (std::int64_t d2 = 0; d2 <= prepared.max_d2; ++d2) {
@@ -504,14 +505,27 @@ void accumulate(const Mask& lit, const CourseSetup* plan, const PreparedLight& p
             for (int x = mid; x < b; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
             add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
         });
+    } else if (!plan->by_d2.empty()) {
+        // Each pixel's three bytes copied as four (the table and the line have a
+        // spare entry at the end): the fourth byte is overwritten by the next pixel's.
+        const auto* table = reinterpret_cast<const std::uint8_t*>(plan->by_d2.data());
+        accumulate_runs(lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
+            const std::int64_t dy = y - from.y;
+            auto* out = reinterpret_cast<std::uint8_t*>(line.data());
+            std::int64_t dx = a - from.x, d2 = dx * dx + dy * dy;
+            for (int x = a; x < b; ++x, d2 += 2 * dx + 1, ++dx, out += 3) {
+                std::uint32_t v;
+                std::memcpy(&v, table + 3 * d2, 4);
+                std::memcpy(out, &v, 4);
+            }
+            add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
+        });
     } else {
-        const Color* table = plan->by_d2.empty() ? nullptr : plan->by_d2.data();
         accumulate_runs(lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
             const std::int64_t dy = y - from.y;
             for (int x = a; x < b; ++x) {
                 const std::int64_t dx = x - from.x, d2 = dx * dx + dy * dy;
-                line[static_cast<std::size_t>(x - a)] =
-                    table ? table[d2] : contribution(light.color, falloff(d2, light.strength));
+                line[static_cast<std::size_t>(x - a)] = contribution(light.color, falloff(d2, light.strength));
             }
             add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
         });
@@ -561,7 +575,7 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
     // cursor only ever moves one way in each half.
     thread_local std::vector<Color> line;  // each thread's, kept: a faint light's rows are short
     const auto width = static_cast<std::size_t>(box.x1 - box.x0);
-    if (line.size() < width) line.resize(width);
+    if (line.size() < width + 1) line.resize(width + 1);  // a spare entry for the table's four-byte copies
     if (plan->whole_reach) {
         accumulate(WholeReach{}, plan, prepared, box, acc, line, stats);
         stats.clear_boxes += stats.lit;
