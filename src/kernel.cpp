@@ -1,7 +1,5 @@
 #include "kernel.hpp"
 
-#include <sched.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -20,6 +18,7 @@
 #include "raycaster/walk.hpp"
 #include "bits.hpp"
 #include "engines/spans.hpp"
+#include "engines/threads.hpp"
 #include "falloff_steps.hpp"
 #include "visibility/exact.hpp"
 #include "visibility/pair_rule.hpp"
@@ -61,9 +60,7 @@ void ObstacleMap::build() {
         build_part(p);
     }
     // Parts another thread is still building: a band of 64 rows takes microseconds.
-    for (unsigned n = 1; parts_built_.load(std::memory_order_acquire) < parts; ++n) {
-        if (n % 64 == 0) sched_yield();
-    }
+    spin_until([&] { return parts_built_.load(std::memory_order_acquire) >= parts; });
 }
 
 void ObstacleMap::build_part(std::size_t part) {

@@ -1,7 +1,5 @@
 #include "engines/threads.hpp"
 
-#include <sched.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -40,28 +38,6 @@ constexpr std::chrono::microseconds kCallerSpin{2000};
 bool spins(std::size_t count) {
     static const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
     return count <= cores;
-}
-
-void cpu_relax() {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
-}
-
-// Spins until ready() or for `limit`, letting other threads run now and then (a
-// spinner must not keep a core from a thread that has work); returns ready().
-template <class Ready>
-bool spin_until(Ready&& ready, std::chrono::microseconds limit) {
-    using clock = std::chrono::steady_clock;
-    const auto until = clock::now() + limit;
-    for (unsigned n = 1;; ++n) {
-        if (ready()) return true;
-        cpu_relax();
-        if (n % 64 == 0) {
-            if (clock::now() >= until) return ready();
-            if (n % 256 == 0) sched_yield();
-        }
-    }
 }
 
 struct Worker {

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <pthread.h>
+#include <sched.h>
 
+#include <chrono>
 #include <cstddef>
 #include <exception>
 #include <functional>
@@ -109,6 +111,39 @@ public:
 private:
     pthread_mutex_t mutex_;
 };
+
+// Spins until ready() or for `limit`, letting other threads run now and then (a
+// spinner must not keep a core from a thread that has work); returns ready().
+// Without a limit it spins until ready(), however long: for waits of microseconds
+// on other running threads (the obstacle map's bands), where sleeping and being
+// woken would cost more.
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+template <class Ready>
+bool spin_until(Ready&& ready, std::chrono::microseconds limit) {
+    using clock = std::chrono::steady_clock;
+    const auto until = clock::now() + limit;
+    for (unsigned n = 1;; ++n) {
+        if (ready()) return true;
+        cpu_relax();
+        if (n % 64 == 0) {
+            if (clock::now() >= until) return ready();
+            if (n % 256 == 0) sched_yield();
+        }
+    }
+}
+
+template <class Ready>
+void spin_until(Ready&& ready) {
+    for (unsigned n = 1; !ready(); ++n) {
+        cpu_relax();
+        if (n % 256 == 0) sched_yield();
+    }
+}
 
 // Calls visit(item, lock) once for every item of `items`, each while holding
 // mutex_of(item) (visit may release the lock early): an item whose mutex another
