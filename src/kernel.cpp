@@ -48,7 +48,7 @@ ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active, Def
 }
 
 void ObstacleMap::build() {
-    const std::size_t parts = column_words_;
+    const std::size_t parts = column_words_;  // one per band of 64 rows, as a column's words are
     for (std::size_t p; (p = next_part_.fetch_add(1, std::memory_order_relaxed)) < parts;) {
         // Counted even if building it throws (say bad_alloc), so that no thread
         // waits for it for ever: the exception fails the render, whose threads
@@ -396,6 +396,20 @@ CourseKernel::~CourseKernel() = default;
 
 namespace {
 
+#ifdef __SSE2__
+// Stores step(at) into bytes [at, at + 16) of `out` for every vector step of n >= 16
+// bytes, where step computes those bytes from their values as they are and from
+// nothing else `out` holds. The last sixteen bytes are computed first and stored
+// last: where they overlap the loop's last step they are the same, so the loop
+// needs no byte-by-byte end.
+template <class Step>
+void each_sixteen_bytes(std::uint8_t* out, std::size_t n, Step&& step) {
+    const __m128i tail = step(n - 16);
+    for (std::size_t at = 0; at + 16 <= n; at += 16) _mm_storeu_si128(reinterpret_cast<__m128i*>(out + at), step(at));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + n - 16), tail);
+}
+#endif
+
 // cells[i] = saturating_add(cells[i], add[i]) for i < n: rule 3, sixteen channels
 // at a time where SSE2 is there (its unsigned saturating byte add is rule 3).
 void add_saturating(Color* cells, const Color* add, std::size_t n) {
@@ -403,25 +417,16 @@ void add_saturating(Color* cells, const Color* add, std::size_t n) {
     auto* c = reinterpret_cast<std::uint8_t*>(cells);
     const auto* a = reinterpret_cast<const std::uint8_t*>(add);
     const std::size_t bytes = 3 * n;
-    std::size_t i = 0;
 #ifdef __SSE2__
     if (bytes >= 16) {
-        // The last sixteen bytes from the cells as they are now, stored after the
-        // loop: where they overlap its last step they hold the same sums (a byte's
-        // sum depends only on its own two bytes), so no byte is added twice.
-        const std::size_t tail_at = bytes - 16;
-        const __m128i tail = _mm_adds_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + tail_at)),
-                                           _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + tail_at)));
-        for (; i + 16 <= bytes; i += 16) {
-            const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + i));
-            const __m128i y = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i));
-            _mm_storeu_si128(reinterpret_cast<__m128i*>(c + i), _mm_adds_epu8(x, y));
-        }
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(c + tail_at), tail);
+        each_sixteen_bytes(c, bytes, [&](std::size_t at) {  // a byte's sum depends only on its own two bytes
+            return _mm_adds_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + at)),
+                                 _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + at)));
+        });
         return;
     }
 #endif
-    for (; i < bytes; ++i) c[i] = saturating_add(c[i], a[i]);
+    for (std::size_t i = 0; i < bytes; ++i) c[i] = saturating_add(c[i], a[i]);
 }
 
 }  // namespace
@@ -589,7 +594,6 @@ void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_
 // floor(x / 255) = (x + (x >> 8) + 1) >> 8, which SSE2 does for eight channels at
 // once in 16-bit lanes (x + (x >> 8) + 1 <= 65280 does not overflow them).
 void shade_channels(std::uint8_t* light, const std::uint8_t* scene, std::size_t n) {
-    std::size_t k = 0;
 #ifdef __SSE2__
     const __m128i zero = _mm_setzero_si128(), one = _mm_set1_epi16(1);
     const auto by_255 = [&](__m128i x) {
@@ -603,15 +607,11 @@ void shade_channels(std::uint8_t* light, const std::uint8_t* scene, std::size_t 
         return _mm_packus_epi16(by_255(lo), by_255(hi));
     };
     if (n >= 16) {
-        // The last sixteen channels shaded first, from the light as it is now, and
-        // stored last: where they overlap the loop's last step they are the same.
-        const __m128i tail = shaded(n - 16);
-        for (; k + 16 <= n; k += 16) _mm_storeu_si128(reinterpret_cast<__m128i*>(light + k), shaded(k));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(light + n - 16), tail);
+        each_sixteen_bytes(light, n, shaded);  // a channel's shade depends only on its own light and scene value
         return;
     }
 #endif
-    for (; k < n; ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
         const unsigned x = unsigned{light[k]} * unsigned{scene[k]};
         light[k] = static_cast<std::uint8_t>((x + (x >> 8) + 1) >> 8);
     }
@@ -626,7 +626,9 @@ namespace {
 inline __m128i scaled_bytes(__m128 c, const float* k) {
     const __m128 cap = _mm_set1_ps(255.0f);
     __m128i q[4];
-    for (std::size_t j = 0; j < 4; ++j) q[j] = _mm_cvttps_epi32(_mm_min_ps(_mm_mul_ps(c, _mm_loadu_ps(k + 4 * j)), cap));
+    for (std::size_t j = 0; j < 4; ++j) {
+        q[j] = _mm_cvttps_epi32(_mm_min_ps(_mm_mul_ps(c, _mm_loadu_ps(k + 4 * j)), cap));
+    }
     return _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3]));
 }
 #endif

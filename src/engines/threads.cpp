@@ -40,6 +40,8 @@ bool spins(std::size_t count) {
     return count <= cores;
 }
 
+// A pool thread: `call` and `quit` are atomics that a spinning worker polls, set
+// under g_mutex; the rest but `thread` is guarded by g_mutex.
 struct Worker {
     pthread_t thread{};
     pthread_cond_t wake = PTHREAD_COND_INITIALIZER;  // signalled when a sleeping worker gets `call`, `quit` or `warm`
@@ -54,6 +56,7 @@ struct Worker {
     ~Worker() { pthread_cond_destroy(&wake); }
 };
 
+// One run_on_threads call, on its caller's stack.
 struct Call {
     const std::function<void(std::size_t)>& work;
     std::vector<std::exception_ptr>& errors;  // one per share, each written only by the thread running it
@@ -67,10 +70,16 @@ struct Call {
     ~Call() { pthread_cond_destroy(&done); }
 };
 
+// The pool itself is plain data that is never destroyed, so that a call made
+// from a static destructor, even one that runs after g_closer's, still finds a
+// working mutex (it then parks nothing).
 constinit pthread_mutex_t g_mutex = PTHREAD_MUTEX_INITIALIZER;
 constinit Worker* g_parked = nullptr;  // idle workers, the most recently used first
 constinit std::size_t g_parked_count = 0;
 constinit bool g_closed = false;  // set at exit: workers are joined instead of parked
+// Parked workers of a parent process, in a forked child: their threads were not
+// copied, so they are never joined or freed (destroying a condition variable the
+// parent's thread waited on may block); kept reachable for leak checkers.
 constinit Worker* g_lost_in_fork = nullptr;
 
 // The worker's next call, or nullptr when it is to quit: spins a while, then
@@ -114,6 +123,9 @@ void* worker_main(void* arg) {
     return nullptr;
 }
 
+// Tells every worker of `list` (idle, with quit set under g_mutex) to return,
+// then joins and frees them: all are woken before the first join, so that they
+// wind down together.
 void join_all(Worker* list) noexcept {
     for (Worker* w = list; w; w = w->next) pthread_cond_signal(&w->wake);
     while (list) {

@@ -112,17 +112,18 @@ private:
     pthread_mutex_t mutex_;
 };
 
-// Spins until ready() or for `limit`, letting other threads run now and then (a
-// spinner must not keep a core from a thread that has work); returns ready().
-// Without a limit it spins until ready(), however long: for waits of microseconds
-// on other running threads (the obstacle map's bands), where sleeping and being
-// woken would cost more.
+// A spinner's pause between polls.
 inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #endif
 }
 
+// Spins until ready() or for `limit`, letting other threads run now and then (a
+// spinner must not keep a core from a thread that has work); returns ready().
+// Without a limit it spins until ready(), however long: for waits of microseconds
+// on other running threads (the obstacle map's bands), where sleeping and being
+// woken would cost more.
 template <class Ready>
 bool spin_until(Ready&& ready, std::chrono::microseconds limit) {
     using clock = std::chrono::steady_clock;

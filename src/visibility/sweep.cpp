@@ -586,15 +586,11 @@ Quadrant light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int s
     const Box near{sx > 0 ? light.x - 1 : x0 - 1, sy > 0 ? light.y - 1 : y0 - 1, sx > 0 ? x1 + 1 : light.x + 2,
                    sy > 0 ? y1 + 1 : light.y + 2};
     if (!obstacles.clear(near)) return Quadrant::swept;
-    // Row by row outward from the light, each within the reach's half-width.
-    std::int64_t half = reach;
-    for (std::int64_t dy = 0; dy <= reach; ++dy) {
-        while (half * half > max_d2 - dy * dy) --half;
-        const std::int64_t y = light.y + sy * dy;
-        if (y < y0 || y >= y1) continue;
-        const std::int64_t a = sx > 0 ? light.x : light.x - half, b = sx > 0 ? light.x + half + 1 : light.x + 1;
-        lit.set_run(static_cast<int>(y), static_cast<int>(std::max<std::int64_t>(a, x0)),
-                    static_cast<int>(std::min<std::int64_t>(b, x1)));
+    // Each row of the quadrant within the reach (the radius cull's rows).
+    RowsWithin rows(Box{x0, y0, x1, y1}, light, max_d2);
+    for (int y = y0; y < y1; ++y) {
+        const auto [a, b] = rows.at(y);
+        lit.set_run(y, a, b);
     }
     return Quadrant::clear;
 }
