@@ -63,7 +63,8 @@ add_library(raycaster STATIC
   src/engines/parallel_lights.cpp
   src/engines/sequential.cpp
   src/engines/threads.cpp
-  src/kernel_modes.cpp
+  src/modes.cpp
+  src/obstacle_map.cpp
   src/quality.cpp
   src/visibility/exact.cpp
   src/visibility/sweep.cpp

@@ -11,7 +11,7 @@
 #include <emmintrin.h>
 #endif
 #if defined(__x86_64__) || defined(__i386__)
-#include <tmmintrin.h>  // SSSE3, used where the CPU has it (mark_solid)
+#include <tmmintrin.h>  // SSSE3, used where the CPU has it (contributions)
 #endif
 
 #include "raycaster/color.hpp"
@@ -20,224 +20,21 @@
 #include "engines/spans.hpp"
 #include "engines/threads.hpp"
 #include "falloff_steps.hpp"
+#include "modes.hpp"
+#include "visibility/coverage.hpp"
 #include "visibility/exact.hpp"
 #include "visibility/pair_rule.hpp"
 #include "visibility/sweep.hpp"
 
 namespace raycaster::detail {
 
-ObstacleMap::ObstacleMap(const Image& scene)
-    : width_(scene.width()), height_(scene.height()), scene_(&scene), areas_{bounds()} {
-    allocate();
-    build();
-    build_summed_area();
-}
-
-ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active)
-    : ObstacleMap(scene, active, Deferred{}) {
-    build();
-}
-
-ObstacleMap::ObstacleMap(const Image& scene, const std::vector<Box>& active, Deferred)
-    : width_(scene.width()), height_(scene.height()), scene_(&scene) {
-    allocate();
-    for (const Box& b : active) {
-        const Box wider = Box{b.x0 - 2, b.y0 - 2, b.x1 + 2, b.y1 + 2}.intersect(bounds());
-        if (!wider.empty()) areas_.push_back(wider);
-    }
-}
-
-void ObstacleMap::build() {
-    const std::size_t parts = column_words_;  // one per band of 64 rows, as a column's words are
-    for (std::size_t p; (p = next_part_.fetch_add(1, std::memory_order_relaxed)) < parts;) {
-        // Counted even if building it throws (say bad_alloc), so that no thread
-        // waits for it for ever: the exception fails the render, whose threads
-        // finish with what they have.
-        struct Counted {
-            std::atomic<std::size_t>& built;
-            ~Counted() { built.fetch_add(1, std::memory_order_release); }
-        } counted{.built = parts_built_};
-        build_part(p);
-    }
-    // Parts another thread is still building: a band of 64 rows takes microseconds.
-    spin_until([&] { return parts_built_.load(std::memory_order_acquire) >= parts; });
-}
-
-void ObstacleMap::build_part(std::size_t part) {
-    const int y0 = static_cast<int>(part) * 64;
-    const Box band{0, y0, width_, std::min(height_, y0 + 64)};
-    bool found = false;
-    for_each_covered_run(areas_, band, [&](Box run) { found = mark_solid(*scene_, run) || found; });
-    if (found) {
-        any_.store(true, std::memory_order_relaxed);
-        build_columns(part);
-    }
-}
-
-void ObstacleMap::allocate() {
-    row_words_ = (static_cast<std::size_t>(width_) + 63) / 64;
-    column_words_ = (static_cast<std::size_t>(height_) + 63) / 64;
-    row_bits_ = ZeroedArray<std::uint64_t>(row_words_ * static_cast<std::size_t>(height_));
-    column_bits_ = ZeroedArray<std::uint64_t>(column_words_ * static_cast<std::size_t>(width_));
-}
-
-namespace {
-
-// Rule 1 bounds the sum of a pixel's channels: a pixel is solid when r + g + b is
-// at most this (taken from is_obstacle itself, so that the two cannot disagree:
-// the largest single channel that is solid on its own); -1 when nothing is.
-constexpr int largest_solid_sum() {
-    int c = 255;
-    while (c >= 0 && !is_obstacle(Color{.r = static_cast<std::uint8_t>(c)})) --c;
-    return c;
-}
-
-#if defined(__x86_64__) || defined(__i386__)
-// The solid bits of the 16 pixels at px (48 bytes), bit k for pixel k: the three
-// channels gathered into a vector each (SSSE3's byte shuffle), summed with
-// saturation (a sum that saturates is far above the bound) and compared with it.
-__attribute__((target("ssse3"))) std::uint32_t solid16(const Color* px) {
-    const auto* p = reinterpret_cast<const __m128i*>(px);
-    const __m128i v0 = _mm_loadu_si128(p), v1 = _mm_loadu_si128(p + 1), v2 = _mm_loadu_si128(p + 2);
-    constexpr char z = -1;  // a shuffle index that yields 0
-    // Channel c of pixel k is byte 3k + c of the 48: each channel's bytes from the
-    // three vectors (no lambda: it would not inherit the target).
-    const __m128i r = _mm_or_si128(
-        _mm_or_si128(_mm_shuffle_epi8(v0, _mm_setr_epi8(0, 3, 6, 9, 12, 15, z, z, z, z, z, z, z, z, z, z)),
-                     _mm_shuffle_epi8(v1, _mm_setr_epi8(z, z, z, z, z, z, 2, 5, 8, 11, 14, z, z, z, z, z))),
-        _mm_shuffle_epi8(v2, _mm_setr_epi8(z, z, z, z, z, z, z, z, z, z, z, 1, 4, 7, 10, 13)));
-    const __m128i g = _mm_or_si128(
-        _mm_or_si128(_mm_shuffle_epi8(v0, _mm_setr_epi8(1, 4, 7, 10, 13, z, z, z, z, z, z, z, z, z, z, z)),
-                     _mm_shuffle_epi8(v1, _mm_setr_epi8(z, z, z, z, z, 0, 3, 6, 9, 12, 15, z, z, z, z, z))),
-        _mm_shuffle_epi8(v2, _mm_setr_epi8(z, z, z, z, z, z, z, z, z, z, z, 2, 5, 8, 11, 14)));
-    const __m128i b = _mm_or_si128(
-        _mm_or_si128(_mm_shuffle_epi8(v0, _mm_setr_epi8(2, 5, 8, 11, 14, z, z, z, z, z, z, z, z, z, z, z)),
-                     _mm_shuffle_epi8(v1, _mm_setr_epi8(z, z, z, z, z, 1, 4, 7, 10, 13, z, z, z, z, z, z))),
-        _mm_shuffle_epi8(v2, _mm_setr_epi8(z, z, z, z, z, z, z, z, z, z, 0, 3, 6, 9, 12, 15)));
-    const __m128i sum = _mm_adds_epu8(_mm_adds_epu8(r, g), b);
-    const __m128i bound = _mm_set1_epi8(static_cast<char>(largest_solid_sum()));
-    // sum <= bound exactly where min(sum, bound) == sum.
-    return static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(sum, bound), sum)));
-}
-
-#endif
-
-}  // namespace
-
-bool ObstacleMap::vectorised() {
-#if defined(__x86_64__) || defined(__i386__)
-    static const bool yes = largest_solid_sum() >= 0 && __builtin_cpu_supports("ssse3");
-    return yes;
-#else
-    return false;
-#endif
-}
-
-bool ObstacleMap::mark_solid(const Image& scene, Box run) {
-    static_assert(sizeof(Color) == 3, "Color is three packed bytes");
-    const std::size_t w = static_cast<std::size_t>(width_);
-    const bool wide = vectorised();
-    std::uint64_t found = 0;  // some bit of every word found
-    for (int y = run.y0; y < run.y1; ++y) {
-        const Color* px = scene.pixels().data() + static_cast<std::size_t>(y) * w;
-        std::uint64_t* bits = row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
-        // A word of bits at a time, without a branch per pixel (dense scenes mix
-        // solid and open cells unpredictably).
-        for (int x = run.x0; x < run.x1;) {
-            const int end = std::min(run.x1, (x | 63) + 1);  // the end of x's word
-            std::uint64_t word = 0;
-#if defined(__x86_64__) || defined(__i386__)
-            if (wide) {
-                // Sixteen at a time from x's group of sixteen (aligned in the row) as
-                // long as the group lies in the row, the cells outside [x, end)
-                // masked off; the row's last partial group one by one.
-                const int last_group = width_ & ~15;  // groups at or past it overrun the row
-                int g = x & ~15;
-                for (; g < end && g < last_group; g += 16) word |= std::uint64_t{solid16(px + g)} << (g & 63);
-                for (int k = std::max(g, x); k < end; ++k) word |= std::uint64_t{is_obstacle(px[k])} << (k & 63);
-                const std::uint64_t from = ~std::uint64_t{0} << (x & 63);
-                const std::uint64_t to = ~std::uint64_t{0} >> (63 - ((end - 1) & 63));
-                word &= from & to;
-            } else
-#endif
-            {
-                for (int k = x; k < end; ++k) word |= std::uint64_t{is_obstacle(px[k])} << (k & 63);
-            }
-            bits[static_cast<std::size_t>(end - 1) >> 6] |= word;
-            found |= word;
-            x = end;
-        }
-    }
-    return found != 0;
-}
-
-void ObstacleMap::build_columns(std::size_t by) {
-    // The columns as the 64 x 64 blocks of the rows, transposed: the blocks of
-    // this band of rows that meet an area.
-    const std::size_t block_columns = row_words_;
-    std::vector<bool> wanted(block_columns, false);
-    const int y0 = static_cast<int>(by) * 64, y1 = y0 + 64;
-    for (const Box& a : areas_) {
-        if (a.y1 <= y0 || a.y0 >= y1) continue;
-        for (auto bx = static_cast<std::size_t>(a.x0) / 64; bx <= static_cast<std::size_t>(a.x1 - 1) / 64; ++bx) {
-            wanted[bx] = true;
-        }
-    }
-    std::uint64_t block[64];
-    const auto height = static_cast<std::size_t>(height_), width = static_cast<std::size_t>(width_);
-    for (std::size_t bx = 0; bx < block_columns; ++bx) {
-        if (!wanted[bx]) continue;
-        bool any = false;
-        for (std::size_t r = 0; r < 64; ++r) {  // block[r] bit c: cell (64 bx + c, 64 by + r)
-            const std::size_t y = by * 64 + r;
-            block[r] = y < height ? row_bits_[y * row_words_ + bx] : 0;
-            any = any || block[r] != 0;
-        }
-        if (!any) continue;
-        transpose64(block);  // block[c] bit r: the same cell
-        for (std::size_t c = 0; c < 64 && bx * 64 + c < width; ++c) {
-            column_bits_[(bx * 64 + c) * column_words_ + by] = block[c];
-        }
-    }
-}
-
-void ObstacleMap::build_summed_area() {
-    const std::size_t w = static_cast<std::size_t>(width_);
-    table_ = ZeroedArray<std::uint32_t>((w + 1) * (static_cast<std::size_t>(height_) + 1));
-    for (int y = 0; y < height_; ++y) {
-        std::uint32_t row = 0;
-        const std::uint64_t* bits = row_bits(y);
-        const std::uint32_t* above = &table_[static_cast<std::size_t>(y) * (w + 1)];
-        std::uint32_t* here = &table_[static_cast<std::size_t>(y + 1) * (w + 1)];
-        for (std::size_t x = 0; x < w; ++x) {
-            row += static_cast<std::uint32_t>((bits[x >> 6] >> (x & 63)) & 1u);
-            here[x + 1] = above[x + 1] + row;
-        }
-    }
-}
-
-bool ObstacleMap::clear(Box box) const {
-    const Box b = box.intersect(bounds());
-    if (b.empty() || !any_) return true;
-    if (!table_.empty()) {
-        return sum_at(b.x1, b.y1) - sum_at(b.x0, b.y1) - sum_at(b.x1, b.y0) + sum_at(b.x0, b.y0) == 0;
-    }
-    for (int y = b.y0; y < b.y1; ++y) {
-        bool any = false;
-        for_each_solid_in_row(y, b.x0, b.x1 - 1, [&](int) { any = true; });
-        if (any) return false;
-    }
-    return true;
-}
 
 PreparedLight prepare_light(const Light& light, Box image) {
     PreparedLight p{light, -1, {}};
     const std::uint8_t brightest = std::max({light.color.r, light.color.g, light.color.b});
     const PixelLocation at = light.position;
     // The farthest pixel of the image from the light bounds the search.
-    const std::int64_t fx = std::max<std::int64_t>(at.x - image.x0, image.x1 - 1 - at.x);
-    const std::int64_t fy = std::max<std::int64_t>(at.y - image.y0, image.y1 - 1 - at.y);
-    const std::int64_t far_d2 = fx * fx + fy * fy;
+    const std::int64_t far_d2 = farthest_d2(at, image);
     auto visible_at = [&](std::int64_t d2) { return scale_channel(brightest, falloff(d2, light.strength)) >= 1; };
     if (brightest == 0 || image.empty() || !visible_at(0)) return p;
     if (visible_at(far_d2)) {
@@ -261,29 +58,31 @@ PreparedLight prepare_light(const Light& light, Box image) {
         }
         p.max_d2 = lo;
     }
-    const std::int64_t r = integer_sqrt(p.max_d2);
-    const auto clamp = [](std::int64_t v, int lo, int hi) {
-        return static_cast<int>(std::clamp<std::int64_t>(v, lo, hi));
-    };
-    p.reach = Box{clamp(at.x - r, image.x0, image.x1), clamp(at.y - r, image.y0, image.y1),
-                  clamp(at.x + r + 1, image.x0, image.x1), clamp(at.y + r + 1, image.y0, image.y1)};
+    p.reach = box_within(at, p.max_d2, image);
     return p;
 }
 
-using CourseBuffer = Buffer<Color>;
-
-std::unique_ptr<LightBuffer> CourseKernel::make_buffer(Box box, Image& out) const {
-    return std::make_unique<CourseBuffer>(box, out.pixels().data(), out.width());
+std::int64_t farthest_d2(PixelLocation at, Box image) {
+    const std::int64_t fx = std::max<std::int64_t>(at.x - image.x0, image.x1 - 1 - at.x);
+    const std::int64_t fy = std::max<std::int64_t>(at.y - image.y0, image.y1 - 1 - at.y);
+    return fx * fx + fy * fy;
 }
 
-Box CourseKernel::reach(const PreparedLight& light) const { return prune_ ? light.reach : obstacles_.bounds(); }
+Box box_within(PixelLocation at, std::int64_t d2, Box image) {
+    const std::int64_t r = integer_sqrt(d2);
+    const auto clamp = [](std::int64_t v, int lo, int hi) {
+        return static_cast<int>(std::clamp<std::int64_t>(v, lo, hi));
+    };
+    return Box{clamp(at.x - r, image.x0, image.x1), clamp(at.y - r, image.y0, image.y1),
+               clamp(at.x + r + 1, image.x0, image.x1), clamp(at.y + r + 1, image.y0, image.y1)};
+}
 
 namespace {
 
-// With pruning, the sweep decides which pixels the light reaches. Rule 2's
-// contribution is read from a table by d^2 when the light's reach holds few d^2
-// (a faint light), or from steps over many pixels, and otherwise computed with
-// exp() per pixel: whichever takes the fewest exp() calls.
+// With pruning, course shading's rule 2 for a point light's lit runs is read from
+// a table by d^2 when the light's reach holds few d^2 (a faint light), or from steps
+// over many pixels, and otherwise computed with exp() per pixel: whichever takes
+// the fewest exp() calls.
 enum class Rule2Path { table, steps, exp };
 
 // The mask of a light with no obstacle in reach: every pixel is lit (accumulate_runs
@@ -309,11 +108,47 @@ Rule2Path rule2_path(const PreparedLight& prepared, Box receivers) {
     return Rule2Path::exp;
 }
 
-struct CourseSetup final : LightSetup {
-    bool whole_reach = false;  // no obstacle near: every pixel within max_d2 is lit
-    VisibilityMask lit;        // otherwise the pixels the sweep found lit
-    std::vector<Color> by_d2;  // by_d2[d2] for d2 <= max_d2 and one black entry after them, or empty
-    const FalloffSteps* steps = nullptr;  // the kernel's shared steps, own_steps, or none
+// One pair's share added to a cell, for falloff factor k (exp(-d^2 / strength),
+// times a lit fraction or averaged over sample pairs). Course shading truncates
+// each light to 8 bits (rule 2 with k rounded to float); precise shading keeps 32
+// fractional bits.
+void add_light(Color& sum, Color color, double k) {
+    sum = saturating_add(sum, contribution(color, static_cast<float>(k)));
+}
+std::uint64_t fixed_channel(std::uint8_t c, double k) {
+    // 0 <= c * k <= 255, so the rounded value is at most kCap: no overflow.
+    return static_cast<std::uint64_t>(std::llround(static_cast<double>(c) * k * static_cast<double>(FixedColor::kOne)));
+}
+void add_light(FixedColor& sum, Color color, double k) {
+    sum = saturating_add(sum,
+                         FixedColor{fixed_channel(color.r, k), fixed_channel(color.g, k), fixed_channel(color.b, k)});
+}
+bool saturated(Color c) { return c == kWhite; }
+bool saturated(const FixedColor& c) { return c.saturated(); }
+
+double falloff_at(const Light& light, std::int64_t d2) { return std::exp(-static_cast<double>(d2) / light.strength); }
+
+// How a plan decides which of its light's pixels are lit.
+enum class Decide {
+    rule,         // every open pair by the rule (no pruning)
+    samples,      // every sample pair's segment by the exact traversal
+    whole_reach,  // nothing to decide: no obstacle in or beside the reach
+    sweep,        // the visibility sweep's mask
+    coverage,     // the coverage sweep's wholly and partly lit pixels
+};
+
+// What plan_for decides once per light and every region then reads.
+struct KernelPlan final : LightSetup {
+    LightPlan reach;  // how far the light reaches (modes.hpp); max_d2 < 0: nowhere
+    Decide decide = Decide::rule;
+    VisibilityMask lit;                    // sweep
+    std::optional<CoverageMap> coverage;   // coverage
+    std::optional<SamplePattern> pattern;  // samples
+    // Course shading of lit runs: rule 2 by d^2 (for d2 <= max_d2, and one black
+    // entry after them), or the steps (the kernel's shared ones or own_steps), or
+    // neither: exp() per pixel.
+    std::vector<Color> by_d2;
+    const FalloffSteps* steps = nullptr;
     std::optional<FalloffSteps> own_steps;
 };
 
@@ -324,7 +159,7 @@ struct CourseSetup final : LightSetup {
 // light has (the assignment's layout gives all its lights one strength). Each is
 // built by the first thread that needs it, as long as the farthest reach among its
 // lights needs: a table is exact up to the d^2 it is built for.
-struct CourseKernel::Rule2 {
+struct LightKernel::Rule2 {
     struct Shared {
         Rule2Path path = Rule2Path::exp;  // table or steps
         Color color;                      // steps only: a table holds only the falloff factor
@@ -371,13 +206,18 @@ struct CourseKernel::Rule2 {
     }
 };
 
-CourseKernel::CourseKernel(const Image& scene, const ObstacleMap& obstacles,
-                           const std::vector<PreparedLight>& lights, bool prune, Visibility visibility)
-    : scene_(scene), obstacles_(obstacles), prune_(prune), visibility_(visibility) {
+LightKernel::LightKernel(const Image& scene, const ObstacleMap& obstacles, const std::vector<PreparedLight>& lights,
+                         const RenderOptions& options)
+    : scene_(scene), obstacles_(obstacles), options_(options) {
     auto rule2 = std::make_unique<Rule2>();
     for (const PreparedLight& p : lights) {
-        if (!prune_ || p.max_d2 < 0 || reach(p).empty()) continue;
-        const Rule2Path path = rule2_path(p, reach(p));
+        // Only course shading's pruned runs of a point read the tables.
+        const LightPlan lp = light_plan(p, options_, obstacles_.bounds());
+        if (options_.shading != Shading::course || !options_.prune || lp.sampled || lp.max_d2 < 0 ||
+            lp.reach.empty()) {
+            continue;
+        }
+        const Rule2Path path = rule2_path(p, lp.reach);
         if (path == Rule2Path::exp) continue;
         auto it = std::find_if(rule2->shared.begin(), rule2->shared.end(),
                                [&](const auto& t) { return t->serves(path, p.light); });
@@ -392,7 +232,17 @@ CourseKernel::CourseKernel(const Image& scene, const ObstacleMap& obstacles,
     rule2_ = std::move(rule2);
 }
 
-CourseKernel::~CourseKernel() = default;
+LightKernel::~LightKernel() = default;
+
+std::unique_ptr<LightBuffer> LightKernel::make_buffer(Box box, Image& out) const {
+    if (options_.shading == Shading::precise) return std::make_unique<Buffer<FixedColor>>(box);
+    return std::make_unique<Buffer<Color>>(box, out.pixels().data(), out.width());
+}
+
+Box LightKernel::reach(const PreparedLight& light) const {
+    const LightPlan p = light_plan(light, options_, obstacles_.bounds());
+    return p.max_d2 < 0 ? Box{} : p.reach;
+}
 
 namespace {
 
@@ -426,33 +276,54 @@ void add_saturating(Color* cells, const Color* add, std::size_t n) {
         return;
     }
 #endif
-    for (std::size_t i = 0; i < bytes; ++i) c[i] = saturating_add(c[i], a[i]);
+    for (std::size_t i = 0; i < bytes; ++i) c[i] = raycaster::saturating_add(c[i], a[i]);
 }
 
 }  // namespace
 
-std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& prepared, Box receivers,
-                                                        RenderStats& stats) const {
-    if (!prune_ || prepared.max_d2 < 0 || receivers.empty()) return nullptr;
-    auto plan = std::make_unique<CourseSetup>();
+std::unique_ptr<const LightSetup> LightKernel::plan_for(const PreparedLight& prepared, Box receivers,
+                                                       RenderStats& stats) const {
+    auto plan = std::make_unique<KernelPlan>();
+    plan->reach = light_plan(prepared, options_, obstacles_.bounds());
+    const LightPlan& p = plan->reach;
+    if (p.max_d2 < 0 || receivers.empty()) return plan;  // it lights nothing there
+    const Light& light = prepared.light;
+    if (p.sampled) {
+        plan->decide = Decide::samples;
+        plan->pattern.emplace(make_pattern(options_.samples, light.radius));
+        return plan;
+    }
+    const bool analytic = options_.coverage == Coverage::analytic;
+    if (!options_.prune && !analytic) {  // analytic coverage has no per-pair rule: it sweeps the whole image
+        plan->decide = Decide::rule;
+        return plan;
+    }
     // A reach with no obstacle in it, nor in the pixel around it that a walk from
-    // its edge may test (walk.hpp), is lit whole under either model: no sweep.
-    const Box reach = prepared.reach;
-    if (obstacles_.any() && obstacles_.clear(Box{reach.x0 - 1, reach.y0 - 1, reach.x1 + 1, reach.y1 + 1})) {
-        plan->whole_reach = true;
-    } else {
+    // its edge may test (walk.hpp), is lit whole under either model (and every
+    // pixel in it wholly): no sweep.
+    const Box r = p.reach;
+    if (!obstacles_.any() || obstacles_.clear(Box{r.x0 - 1, r.y0 - 1, r.x1 + 1, r.y1 + 1})) {
+        plan->decide = Decide::whole_reach;
+    } else if (analytic) {
+        plan->decide = Decide::coverage;
         SweepCounts counts;
-        plan->lit = sweep_visibility(obstacles_, prepared.light.position, receivers, prepared.max_d2,
-                                     visibility_ == Visibility::exact ? SweepModel::exact : SweepModel::course,
+        plan->coverage.emplace(sweep_coverage(obstacles_, light.position, receivers, p.max_d2, counts));
+        add_sweep_counts(stats, counts);
+    } else {
+        plan->decide = Decide::sweep;
+        SweepCounts counts;
+        plan->lit = sweep_visibility(obstacles_, light.position, receivers, p.max_d2,
+                                     options_.visibility == Visibility::exact ? SweepModel::exact : SweepModel::course,
                                      counts);
         add_sweep_counts(stats, counts);
     }
-    const Light& light = prepared.light;
+    if (options_.shading != Shading::course) return plan;
+    // Course shading's rule 2 for the runs: a table, steps, or exp() per pixel.
     const Rule2Path path = rule2_path(prepared, receivers);
     Rule2::Shared* shared = path == Rule2Path::exp ? nullptr : rule2_->find(path, light, prepared.max_d2);
     switch (path) {
         case Rule2Path::table:
-            // One entry more, so that accumulate may read each entry as four bytes.
+            // One entry more, so that the runs may read each entry as four bytes.
             plan->by_d2.resize(static_cast<std::size_t>(prepared.max_d2) + 2);
             if (shared) {
                 contributions(light.color, shared->falloff.data(), plan->by_d2.size() - 1, plan->by_d2.data());
@@ -474,27 +345,46 @@ std::unique_ptr<const LightSetup> CourseKernel::plan_for(const PreparedLight& pr
     return plan;
 }
 
-std::unique_ptr<const LightSetup> CourseKernel::plan(const PreparedLight& prepared, RenderStats& stats) const {
+std::unique_ptr<const LightSetup> LightKernel::plan(const PreparedLight& prepared, RenderStats& stats) const {
     return plan_for(prepared, reach(prepared), stats);
 }
 
-void CourseKernel::light(const PreparedLight& prepared, Box region, LightBuffer& buffer, RenderStats& stats) const {
+void LightKernel::light(const PreparedLight& prepared, Box region, LightBuffer& buffer, RenderStats& stats) const {
     const auto own = plan_for(prepared, region.intersect(reach(prepared)), stats);
     light(prepared, own.get(), region, buffer, stats);
 }
 
+void LightKernel::light(const PreparedLight& prepared, const LightSetup* plan, Box region, LightBuffer& buffer,
+                        RenderStats& stats) const {
+    if (plan == nullptr) {  // every plan this kernel makes is a KernelPlan; engines pass back only those
+        light(prepared, region, buffer, stats);
+        return;
+    }
+    if (options_.shading == Shading::precise) {
+        light_cells(prepared, *plan, region, static_cast<Buffer<FixedColor>&>(buffer), stats);
+    } else {
+        light_cells(prepared, *plan, region, static_cast<Buffer<Color>&>(buffer), stats);
+    }
+}
+
 namespace {
 
-// Rule 2 added into acc for the pixels of `box` that `lit` holds (within the
-// light's reach), run by run: from the plan's steps, its table, or exp().
+// Course shading's rule 2 added into acc for the pixels of `box` that `lit` holds
+// (within the light's reach), run by run: each run's contributions into a line,
+// from the plan's steps, its table or exp(), then added to the cells as bytes.
 template <class Mask>
-void accumulate(const Mask& lit, const CourseSetup* plan, const PreparedLight& prepared, Box box, CourseBuffer& acc,
-                std::vector<Color>& line, RenderStats& stats) {
-    const Light& light = prepared.light;
+void add_runs(const Mask& lit, const KernelPlan& plan, const Light& light, Box box, Buffer<Color>& acc,
+              RenderStats& stats) {
     const PixelLocation from = light.position;
-    if (plan->steps) {
-        FalloffSteps::Cursor cursor(*plan->steps);
-        accumulate_runs(lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
+    const std::int64_t max_d2 = plan.reach.max_d2;
+    thread_local std::vector<Color> line;  // each thread's, kept: a faint light's rows are short
+    const auto width = static_cast<std::size_t>(box.x1 - box.x0);
+    if (line.size() < width + 1) line.resize(width + 1);  // a spare entry for the table's four-byte copies
+    if (plan.steps) {
+        // Along a row d^2 falls towards the light's column and rises after it, so
+        // the steps' cursor only ever moves one way in each half.
+        FalloffSteps::Cursor cursor(*plan.steps);
+        accumulate_runs(lit, box, from, max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
             const std::int64_t dy = y - from.y;
             Color* out = line.data() - a;  // out[x] is pixel x
             const int mid = std::clamp(from.x, a, b);
@@ -507,11 +397,11 @@ void accumulate(const Mask& lit, const CourseSetup* plan, const PreparedLight& p
             for (int x = mid; x < b; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
             add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
         });
-    } else if (!plan->by_d2.empty()) {
+    } else if (!plan.by_d2.empty()) {
         // Each pixel's three bytes copied as four (the table and the line have a
         // spare entry at the end): the fourth byte is overwritten by the next pixel's.
-        const auto* table = reinterpret_cast<const std::uint8_t*>(plan->by_d2.data());
-        accumulate_runs(lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
+        const auto* table = reinterpret_cast<const std::uint8_t*>(plan.by_d2.data());
+        accumulate_runs(lit, box, from, max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
             const std::int64_t dy = y - from.y;
             auto* out = reinterpret_cast<std::uint8_t*>(line.data());
             std::int64_t dx = a - from.x, d2 = dx * dx + dy * dy;
@@ -523,7 +413,7 @@ void accumulate(const Mask& lit, const CourseSetup* plan, const PreparedLight& p
             add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
         });
     } else {
-        accumulate_runs(lit, box, from, prepared.max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
+        accumulate_runs(lit, box, from, max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
             const std::int64_t dy = y - from.y;
             for (int x = a; x < b; ++x) {
                 const std::int64_t dx = x - from.x, d2 = dx * dx + dy * dy;
@@ -534,60 +424,145 @@ void accumulate(const Mask& lit, const CourseSetup* plan, const PreparedLight& p
     }
 }
 
+// Precise shading's rule 2 for the same runs: exp() per pixel, in fixed point.
+template <class Mask>
+void add_runs(const Mask& lit, const KernelPlan& plan, const Light& light, Box box, Buffer<FixedColor>& acc,
+              RenderStats& stats) {
+    const PixelLocation from = light.position;
+    accumulate_runs(lit, box, from, plan.reach.max_d2, acc, stats, [&](FixedColor* cells, int y, int a, int b) {
+        const std::int64_t dy = y - from.y;
+        for (int x = a; x < b; ++x) {
+            const std::int64_t dx = x - from.x;
+            add_light(cells[x - a], light.color, falloff_at(light, dx * dx + dy * dy));
+        }
+    });
+}
+
+// Every open pair of `box` decided by the rule itself: the reference path.
+template <class Cell>
+void light_by_rule(const ObstacleMap& obstacles, Visibility visibility, const Light& light, std::int64_t max_d2,
+                   Box box, Buffer<Cell>& acc, RenderStats& stats) {
+    const PixelLocation from = light.position;
+    const PairRule rule(obstacles, from, visibility);
+    VisibilityCounts counts;
+    std::uint64_t adjacent = 0;
+    for_each_receiver(obstacles, acc, box, from, max_d2, false, [](const Cell&) { return false; }, stats,
+                      [&](int x, int y, std::int64_t d2, Cell& sum) {
+        if (!rule.visible({x, y}, counts, adjacent)) {
+            ++stats.shadowed;
+            return;
+        }
+        ++stats.lit;
+        add_light(sum, light.color, falloff_at(light, d2));
+    });
+    stats.adjacent += adjacent;
+    stats.clear_boxes += counts.shortcuts;
+    stats.walks += counts.traversals;
+    stats.steps += counts.steps;
+}
+
+// Every sample pair of every pixel of `box` (modes.hpp), each segment decided by
+// the exact traversal unless no obstacle lies in the box it spans.
+template <class Cell>
+void light_by_samples(const ObstacleMap& obstacles, bool prune, const Light& light, const LightPlan& reach,
+                      const SamplePattern& pattern, Box box, Buffer<Cell>& acc, RenderStats& stats) {
+    const PixelLocation from = light.position;
+    const std::int64_t q = pattern.q;
+    const double q2 = static_cast<double>(q) * static_cast<double>(q);
+    const std::size_t pixel_count = pattern.pixel_offsets.size();
+    const std::size_t light_count = pattern.light_offsets.size();
+    const bool occluders = obstacles.any();
+    const Box light_cells{from.x + pattern.light_cells.x0, from.y + pattern.light_cells.y0,
+                          from.x + pattern.light_cells.x1, from.y + pattern.light_cells.y1};
+    VisibilityCounts counts;
+    const auto full = [](const Cell& c) { return saturated(c); };
+    for_each_receiver(obstacles, acc, box, from, reach.max_d2, prune, full, stats,
+                      [&](int x, int y, std::int64_t, Cell& sum) {
+        // Every segment lies in the box spanned by the pixel and the light samples'
+        // cells; with no obstacle there, none can be blocked.
+        const bool check = occluders && !(prune && obstacles.clear(light_cells.unite({x, y, x + 1, y + 1})));
+        if (occluders && !check) ++stats.clear_boxes;
+        double k_sum = 0;  // summed in pair order: the same for every engine and thread
+        for (std::size_t i = 0; i < pattern.pairs; ++i) {
+            const SubPoint po = pattern.pixel_offsets[i % pixel_count];
+            const SubPoint lo = pattern.light_offsets[i % light_count];
+            const SubPoint a{std::int64_t{from.x} * q + lo.x, std::int64_t{from.y} * q + lo.y};
+            const SubPoint b{std::int64_t{x} * q + po.x, std::int64_t{y} * q + po.y};
+            if (check && !exact_segment_clear(obstacles, a, b, q, from, counts)) continue;
+            const auto ex = static_cast<double>(b.x - a.x);
+            const auto ey = static_cast<double>(b.y - a.y);
+            k_sum += std::exp(-((ex * ex + ey * ey) / q2) / light.strength);
+        }
+        if (k_sum == 0) {
+            ++stats.shadowed;
+            return;
+        }
+        ++stats.lit;
+        add_light(sum, light.color, k_sum / static_cast<double>(pattern.pairs));
+    });
+    stats.walks += counts.traversals;
+    stats.steps += counts.steps;
+}
+
 }  // namespace
 
-void CourseKernel::light(const PreparedLight& prepared, const LightSetup* light_plan, Box region,
-                         LightBuffer& buffer, RenderStats& totals) const {
-    auto& acc = static_cast<CourseBuffer&>(buffer);
-    const Light& light = prepared.light;
-    const PixelLocation from = light.position;
-    if (prune_ && prepared.max_d2 < 0) return;
-    const Box box = region.intersect(reach(prepared));
+template <class Cell>
+void LightKernel::light_cells(const PreparedLight& prepared, const LightSetup& setup, Box region, Buffer<Cell>& acc,
+                              RenderStats& totals) const {
+    const auto& plan = static_cast<const KernelPlan&>(setup);
+    const LightPlan& reach = plan.reach;
+    if (reach.max_d2 < 0) return;
+    const Box box = region.intersect(reach.reach);
     if (box.empty()) return;
     // Counted locally: the buffer's byte stores could alias the caller's counters
     // and would keep the compiler from holding them in registers.
     RenderStats stats;
-    const auto* plan = static_cast<const CourseSetup*>(light_plan);
-    if (!prune_) {
-        // The reference path: every open pair decided by the rule.
-        const PairRule rule(obstacles_, from, visibility_);
-        VisibilityCounts counts;
-        std::uint64_t adjacent = 0;
-        for_each_receiver(obstacles_, acc, box, from, std::numeric_limits<std::int64_t>::max(), false,
-                          [](Color) { return false; }, stats, [&](int x, int y, std::int64_t d2, Color& sum) {
-            if (!rule.visible({x, y}, counts, adjacent)) {
-                ++stats.shadowed;
-                return;
+    const Light& light = prepared.light;
+    switch (plan.decide) {
+        case Decide::rule:
+            light_by_rule(obstacles_, options_.visibility, light, reach.max_d2, box, acc, stats);
+            break;
+        case Decide::samples:
+            light_by_samples(obstacles_, options_.prune, light, reach, *plan.pattern, box, acc, stats);
+            break;
+        case Decide::whole_reach:
+            add_runs(WholeReach{}, plan, light, box, acc, stats);
+            // Pairs lit by the clear-box test, where there was one (a scene without
+            // obstacles needs none).
+            if (obstacles_.any()) stats.clear_boxes += stats.lit;
+            if (options_.coverage == Coverage::analytic) {  // every pixel wholly lit: f = 1
+                stats.coverage_full += stats.lit;
+                stats.coverage_empty += stats.shadowed;
             }
-            ++stats.lit;
-            sum = saturating_add(sum, contribution(light.color, falloff(d2, light.strength)));
-        });
-        stats.adjacent += adjacent;
-        stats.clear_boxes += counts.shortcuts;
-        stats.walks += counts.traversals;
-        stats.steps += counts.steps;
-        add_counts(totals, stats);
-        return;
-    }
-    // With pruning the plan says which pixels are lit (plan_for makes one whenever
-    // the light reaches anything): the whole reach, or its sweep's mask.
-    if (plan == nullptr) return;
-    // Each run's contributions into a line, then added to the cells as bytes. Along
-    // a row d^2 falls towards the light's column and rises after it, so the steps'
-    // cursor only ever moves one way in each half.
-    thread_local std::vector<Color> line;  // each thread's, kept: a faint light's rows are short
-    const auto width = static_cast<std::size_t>(box.x1 - box.x0);
-    if (line.size() < width + 1) line.resize(width + 1);  // a spare entry for the table's four-byte copies
-    if (plan->whole_reach) {
-        accumulate(WholeReach{}, plan, prepared, box, acc, line, stats);
-        stats.clear_boxes += stats.lit;
-    } else {
-        accumulate(plan->lit, plan, prepared, box, acc, line, stats);
+            break;
+        case Decide::sweep:
+            add_runs(plan.lit, plan, light, box, acc, stats);
+            break;
+        case Decide::coverage: {
+            // Wholly lit pixels as exact visibility lights them, then the partial
+            // ones: the contribution at the centre times f.
+            add_runs(plan.coverage->full, plan, light, box, acc, stats);
+            std::uint64_t partial = 0;
+            const PixelLocation from = light.position;
+            for (int y = box.y0; y < box.y1; ++y) {
+                const std::int64_t dy = y - from.y;
+                plan.coverage->for_each_partial(y, box.x0, box.x1, [&](int x, double f) {
+                    ++partial;
+                    const std::int64_t dx = x - from.x;
+                    add_light(acc.at(x, y), light.color, falloff_at(light, dx * dx + dy * dy) * f);
+                });
+            }
+            // add_runs counted the partial pixels (within reach, not wholly lit) as shadowed.
+            stats.coverage_full += stats.lit;
+            stats.lit += partial;
+            stats.shadowed -= partial;
+            stats.coverage_partial += partial;
+            stats.coverage_empty += stats.shadowed;
+            break;
+        }
     }
     add_counts(totals, stats);
 }
-
-
 
 // shade_channel(i, s) is floor(i * s / 255) for every pair of bytes (color_test
 // checks all 65536 against the float rule), and for x = i * s <= 65025,
@@ -695,11 +670,23 @@ void contributions(Color color, const float* k, std::size_t n, Color* out) {
     for (; i < n; ++i) out[i] = contribution(color, k[i]);
 }
 
-void CourseKernel::shade(const LightBuffer& buffer, Box region, Image& out) const {
-    // The buffer is `out` itself (make_buffer): each pixel's light becomes its colour.
-    (void)buffer;
+void LightKernel::shade(const LightBuffer& buffer, Box region, Image& out) const {
     static_assert(sizeof(Color) == 3, "Color is three packed bytes");
     if (region.empty()) return;
+    if (options_.shading == Shading::precise) {
+        const auto& acc = static_cast<const Buffer<FixedColor>&>(buffer);
+        for (int y = region.y0; y < region.y1; ++y) {
+            for (int x = region.x0; x < region.x1; ++x) {
+                if (obstacles_.solid_unchecked(x, y)) continue;  // black, as `out` is already
+                const Color s = scene_.at(x, y);
+                const FixedColor& i = acc.at(x, y);
+                out.at(x, y) = {precise_shade_channel(i.r, s.r), precise_shade_channel(i.g, s.g),
+                                precise_shade_channel(i.b, s.b)};
+            }
+        }
+        return;
+    }
+    // The buffer is `out` itself (make_buffer): each pixel's light becomes its colour.
     const auto n = static_cast<std::size_t>(region.x1 - region.x0);
     for (int y = region.y0; y < region.y1; ++y) {
         Color* light = &out.at(region.x0, y);

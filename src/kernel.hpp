@@ -171,6 +171,12 @@ struct PreparedLight {
 
 PreparedLight prepare_light(const Light& light, Box image);
 
+// The squared distance from `at` to the farthest pixel of `image`.
+std::int64_t farthest_d2(PixelLocation at, Box image);
+// The pixels of `image` within a square of half-width floor(sqrt(d2)) around `at`:
+// every pixel within squared distance d2 (d2 >= 0).
+Box box_within(PixelLocation at, std::int64_t d2, Box image);
+
 // Light accumulated over a box of pixels, row-major. What a cell holds depends on
 // the kernel (8-bit saturating channels for the course model); engines only ever
 // create, fill and shade buffers through a Kernel.
@@ -234,10 +240,11 @@ public:
     virtual ~LightSetup() = default;
 };
 
-// What one light does to one box of pixels, and how the result is shaded: the
-// only place that decides what a pixel receives. Engines call it from any number
-// of threads at once, each on its own buffer or its own region, so implementations
-// keep no mutable state.
+// What one light does to one box of pixels, and how the result is shaded, as the
+// engines see it: LightKernel below is the one implementation that renders (the
+// scheduling tests give the engines recording ones). Engines call it from any
+// number of threads at once, each on its own buffer or its own region, so
+// implementations keep no mutable state.
 class Kernel {
 public:
     virtual ~Kernel() = default;
@@ -265,24 +272,36 @@ public:
     virtual void shade(const LightBuffer& buf, Box region, Image& out) const = 0;
 };
 
-// Course shading of point lights, one sample per pixel: the course model (rules
-// 1-9) bit for bit with course visibility, and `--visibility exact` with exact
-// visibility. With prune, the light's reach is cut exactly (beyond it every
-// contribution truncates to 0) and the visibility sweep (visibility/sweep.hpp)
-// decides which pixels within it are lit; without prune every open pair is decided
-// by the rule itself (the course walk or the exact traversal): the reference path.
-class CourseKernel final : public Kernel {
+// The kernel: every light, under every option, through one path. A light's plan
+// (plan()) fixes how far it reaches and how its pixels' visibility is decided:
+//   - without pruning, every open pair by the rule itself (pair_rule.hpp: the course
+//     walk or the exact traversal), the reference path;
+//   - sampled modes (samples > 1 or an area light, exact visibility): every sample
+//     pair's segment by the exact traversal, unless no obstacle lies between;
+//   - otherwise one centre-to-centre pair per pixel, decided for the light's whole
+//     reach at once: by nothing when no obstacle lies in or beside the reach, else
+//     by the visibility sweep (visibility/sweep.hpp) under the course or the exact
+//     model, or, for analytic coverage, by the coverage sweep (visibility/coverage.hpp).
+// The lit pixels then receive rule 2 in one of two cells: 8-bit saturating channels
+// for course shading, summed straight into the output image and shaded there (rule 2
+// from a table by d^2, falloff steps or exp() per pixel, whichever is cheapest for
+// the light), or precise shading's fixed point (modes.hpp) in a buffer of its own.
+// With course visibility and shading and one sample it is the course model (rules
+// 1-9) bit for bit.
+class LightKernel final : public Kernel {
 public:
-    // `visibility` is course or exact. `lights` are those the render will light:
-    // the rule-2 tables that several of them can share (one falloff table per
-    // strength, one set of steps per colour, strength and reach) are built here,
-    // once, instead of once per light.
-    CourseKernel(const Image& scene, const ObstacleMap& obstacles, const std::vector<PreparedLight>& lights,
-                 bool prune, Visibility visibility = Visibility::course);
-    ~CourseKernel() override;
+    // Precondition: validate() (render.hpp) passed for these options and lights;
+    // `scene` and `obstacles` outlive the kernel. `lights` are those the render will
+    // light: the rule-2 tables that several of them can share (one falloff table per
+    // strength, one set of steps per colour, strength and reach) are made once, by
+    // the first thread that needs each.
+    LightKernel(const Image& scene, const ObstacleMap& obstacles, const std::vector<PreparedLight>& lights,
+                const RenderOptions& options);
+    ~LightKernel() override;
 
-    // Sums straight into `out`'s pixels (a pixel's 8-bit light and its colour are
-    // both three bytes); shade() then works in place.
+    // Course shading sums into `out`'s pixels (a pixel's 8-bit light and its colour
+    // are both three bytes) and shades them in place; precise shading has a buffer
+    // of its own.
     std::unique_ptr<LightBuffer> make_buffer(Box box, Image& out) const override;
     Box reach(const PreparedLight& light) const override;
     void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
@@ -292,13 +311,15 @@ public:
     void shade(const LightBuffer& buf, Box region, Image& out) const override;
 
 private:
-    // The plan for rays from `light` to `receivers` (within its reach).
+    // The plan for `light`'s pixels in `receivers` (within its reach).
     std::unique_ptr<const LightSetup> plan_for(const PreparedLight& light, Box receivers, RenderStats& stats) const;
+    template <class Cell>
+    void light_cells(const PreparedLight& light, const LightSetup& plan, Box region, Buffer<Cell>& acc,
+                     RenderStats& stats) const;
 
     const Image& scene_;
     const ObstacleMap& obstacles_;
-    bool prune_;
-    Visibility visibility_;
+    RenderOptions options_;
     struct Rule2;  // the shared tables (kernel.cpp)
     std::unique_ptr<const Rule2> rule2_;
 };

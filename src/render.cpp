@@ -10,7 +10,7 @@
 
 #include "engines/engines.hpp"
 #include "engines/threads.hpp"
-#include "kernel_modes.hpp"
+#include "modes.hpp"
 
 namespace raycaster {
 
@@ -102,44 +102,34 @@ Image render(const Image& scene, const std::vector<Light>& lights, const RenderO
     if (threaded && options.max_threads > 1) {
         detail::warm_pooled_threads(static_cast<std::size_t>(options.max_threads) - 1);
     }
-    // Course shading of point lights with one sample, under course or exact
-    // visibility: the 8-bit kernel with the sweep. Everything else (precise shading,
-    // samples, area lights): the modes kernel.
-    const bool points = std::none_of(lights.begin(), lights.end(), [](const Light& l) { return l.radius > 0; });
-    const bool eight_bit = options.shading == Shading::course && options.samples == 1 &&
-                           options.coverage == Coverage::samples &&
-                           (options.visibility == Visibility::course ||
-                            (options.visibility == Visibility::exact && points));
-
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     std::vector<detail::PreparedLight> prepared;
     prepared.reserve(lights.size());
     const detail::Box image{0, 0, scene.width(), scene.height()};
     for (const Light& light : lights) prepared.push_back(detail::prepare_light(light, image));
-    // The 8-bit kernel reads obstacles only within the lights' reach (all of the
-    // image without pruning) and needs no summed-area table. The accuracy modes
-    // (sampled segments, area lights) test boxes anywhere, through the table.
+    // The kernel reads obstacles only within the lights' reach (all of the image
+    // without pruning; light_plan), and the engine's threads build that part of the
+    // map together, first thing (RenderJob::prepare). Sampled lights instead test
+    // the box between each pixel and the light's samples, through the summed-area
+    // table, which needs the map whole, here.
     std::vector<detail::Box> active;
-    for (const detail::PreparedLight& p : prepared) active.push_back(options.prune ? p.reach : image);
-    // The 8-bit kernel's map is built by the engine's threads together, first thing
-    // (RenderJob::prepare); the modes kernel's table needs it whole, here.
-    detail::ObstacleMap obstacles = eight_bit ? detail::ObstacleMap(scene, active, detail::ObstacleMap::Deferred{})
-                                              : detail::ObstacleMap(scene);
-    std::unique_ptr<detail::Kernel> kernel;
-    if (eight_bit) {
-        kernel = std::make_unique<detail::CourseKernel>(scene, obstacles, prepared, options.prune,
-                                                        options.visibility);
-    } else {
-        kernel = std::make_unique<detail::ModesKernel>(scene, obstacles, options);
+    bool sampled = false;
+    for (const detail::PreparedLight& p : prepared) {
+        const detail::LightPlan plan = detail::light_plan(p, options, image);
+        sampled = sampled || plan.sampled;
+        if (plan.max_d2 >= 0) active.push_back(plan.reach);
     }
+    detail::ObstacleMap obstacles = sampled ? detail::ObstacleMap(scene)
+                                            : detail::ObstacleMap(scene, active, detail::ObstacleMap::Deferred{});
+    const detail::LightKernel kernel(scene, obstacles, prepared, options);
     const double prepare_seconds = std::chrono::duration<double>(clock::now() - t0).count();
 
     RenderStats local;
     RenderStats& s = stats ? *stats : local;
     s = RenderStats{};
     s.prepare_seconds = prepare_seconds;
-    const detail::RenderJob job{.kernel = *kernel,
+    const detail::RenderJob job{.kernel = kernel,
                                 .prepare = [&obstacles] { obstacles.build(); },
                                 .image = image,
                                 .lights = prepared,

@@ -128,11 +128,11 @@ struct RenderStats {
     int threads = 0;                     // threads the engine started (0 for sequential)
     int column_pieces = 0;               // columns engine: the pieces its threads lit, one block per
                                          // thread or chunks of column_chunk columns (0 for the others)
-    double prepare_seconds = 0;          // the lights' reach and the kernel's tables (with the accuracy
-                                         // modes, also the obstacle map and its summed-area table)
-    double light_seconds = 0;            // the course kernel's obstacle map (built by the engine's
-                                         // threads), visibility and accumulating light (and, for the
-                                         // parallel engines, shading)
+    double prepare_seconds = 0;          // the lights' reach and the kernel's tables (with sampled
+                                         // lights, also the obstacle map and its summed-area table)
+    double light_seconds = 0;            // the obstacle map (without sampled lights; built by the
+                                         // engine's threads), visibility and accumulating light (and,
+                                         // for the parallel engines, shading)
     double shade_seconds = 0;            // the final shading pass (0 for the parallel engines: their
                                          // threads shade as they go)
 };

@@ -2,10 +2,10 @@
 // column_chunk > 0, chunks of that many columns, one at a time, as it finishes the
 // last), lights it from every light into that piece's buffer and shades it.
 // Threads write only their own columns of the output image, so no lock is needed.
-// A piece's buffer is the kernel's (Kernel::make_buffer): the course kernel's is
+// A piece's buffer is the kernel's (Kernel::make_buffer): under course shading
 // the piece's own columns of the output image, so two threads share at most the
-// cache line where two pieces meet in each row; the modes kernel's are buffers of
-// their own. All are made by the calling thread before the threads start, so in
+// cache line where two pieces meet in each row; under precise shading a buffer of
+// its own. All are made by the calling thread before the threads start, so in
 // chunk mode they cover the whole reach at once: buffers allocated in the threads
 // came from per-thread malloc arenas, which hand their pages back between renders,
 // so every render faulted them in again (large_dense.png, 2 threads: 48 more page

@@ -1,6 +1,6 @@
 // The visibility rule itself, one (light, pixel) pair at a time: the course walk
 // (walk.hpp, rules 7-8) or the exact traversal (exact.hpp), with no sweep. It is
-// the reference path (--no-prune) of both kernels, and what the sweep is tested
+// the kernel's reference path (--no-prune), and what the sweep is tested
 // against; the one place that picks a per-pair rule for a Visibility.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The course mode on long walks, and the course path inside ModesKernel.
+// The course mode on long walks.
 //
 // 1. A straightforward re-implementation of the course's step rule (rule 7, from the
 //    model's description: nudge off a boundary by 2e-8 towards the travel
@@ -9,23 +9,11 @@
 //    corners every 15 columns, the course walk misses them and steps into cells
 //    off the line, starting after roughly 20 steps; exact mode on a corner-passing
 //    line of the same length never leaves it (see exact_model_test.cpp).
-// 3. ModesKernel with course visibility, course shading and one sample equals
-//    CourseKernel bit for bit, through every engine (the dispatcher never sends it
-//    there, so the test builds the job itself).
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
 
-#include "engines/engines.hpp"
-#include "hard_support.hpp"
-#include "kernel.hpp"
-#include "kernel_modes.hpp"
-#include "raycaster/png.hpp"
-#include "raycaster/render.hpp"
 #include "raycaster/walk.hpp"
-#include "test_support.hpp"
 
 namespace raycaster {
 namespace {
@@ -141,68 +129,6 @@ TEST(CourseLongWalk, DriftPassesLatticeCornersOnTheWrongSide) {
     EXPECT_GE(off, corners / 2) << "most later corners are passed on the wrong side";
     // Exact mode's counterpart, a 15,000-step centre line through 5,000 lattice
     // corners that never leaves its cells, is ExactLongWalk in exact_model_test.cpp.
-}
-
-// ModesKernel's course path against CourseKernel, both through the engines.
-Image run_kernel(const detail::Kernel& kernel, const detail::ObstacleMap& map, const std::vector<Light>& lights,
-                 Engine engine, int threads) {
-    std::vector<detail::PreparedLight> prepared;
-    for (const Light& l : lights) prepared.push_back(detail::prepare_light(l, map.bounds()));
-    const detail::RenderJob job{.kernel = kernel, .image = map.bounds(), .lights = prepared, .max_threads = threads};
-    RenderStats stats;
-    switch (engine) {
-        case Engine::sequential: return detail::run_sequential(job, stats);
-        case Engine::lights: return detail::run_parallel_lights(job, stats);
-        case Engine::columns: return detail::run_parallel_columns(job, stats);
-    }
-    return {};
-}
-
-void expect_course_path_equal(const Image& scene, const std::vector<Light>& lights, const std::string& what) {
-    const detail::ObstacleMap map(scene);
-    const Image want = render(scene, lights);  // the dispatcher: CourseKernel
-    for (bool prune : {true, false}) {
-        RenderOptions o;  // visibility course, shading course, samples 1
-        o.prune = prune;
-        const detail::ModesKernel modes(scene, map, o);
-        EXPECT_TRUE(testing::same_image(want, run_kernel(modes, map, lights, Engine::sequential, 1)))
-            << what << ", sequential, prune " << prune;
-        EXPECT_TRUE(testing::same_image(want, run_kernel(modes, map, lights, Engine::lights, 3)))
-            << what << ", lights engine, prune " << prune;
-        EXPECT_TRUE(testing::same_image(want, run_kernel(modes, map, lights, Engine::columns, 4)))
-            << what << ", columns engine, prune " << prune;
-    }
-}
-
-TEST(CoursePath, ModesKernelEqualsCourseKernelOnRandomScenes) {
-    hard::Rng rng(9);
-    for (int s = 0; s < hard::scaled(120); ++s) {
-        const int w = rng.between(1, 40), h = rng.between(1, 40);
-        const Image scene = hard::random_scene(rng, w, h, rng.between(0, 45));
-        expect_course_path_equal(scene, hard::random_lights(rng, scene, rng.between(1, 5)),
-                                 "random scene " + std::to_string(s));
-    }
-}
-
-TEST(CoursePath, ModesKernelEqualsCourseKernelOnConformanceCases) {
-    const auto found = testing::shared_subdir("conformance", "ModesKernel on the conformance cases");
-    if (!found) return;  // skipped, or failed under CI=true, naming the folder
-    const auto dir = *found;
-    std::ifstream in(dir / "cases.json");
-    const auto doc = nlohmann::json::parse(in);
-    int checked = 0;
-    for (const auto& c : doc.at("cases")) {
-        const Image scene = read_png((dir / c.at("scene").get<std::string>()).string());
-        const std::vector<Light> lights = load_lights_file((dir / c.at("lights").get<std::string>()).string());
-        const Image expected = read_png((dir / c.at("expected").get<std::string>()).string());
-        const detail::ObstacleMap map(scene);
-        RenderOptions o;
-        const detail::ModesKernel modes(scene, map, o);
-        EXPECT_TRUE(testing::same_image(expected, run_kernel(modes, map, lights, Engine::columns, 3)))
-            << c.at("name").get<std::string>();
-        ++checked;
-    }
-    EXPECT_EQ(checked, 60);
 }
 
 }  // namespace

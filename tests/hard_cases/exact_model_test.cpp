@@ -14,7 +14,7 @@
 
 #include "hard_support.hpp"
 #include "kernel.hpp"
-#include "kernel_modes.hpp"
+#include "modes.hpp"
 #include "raycaster/color.hpp"
 #include "raycaster/render.hpp"
 #include "test_support.hpp"

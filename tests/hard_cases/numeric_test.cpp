@@ -283,7 +283,7 @@ TEST(Thin, OneByNAndNByOne) {
     }
     // 1 x 1: the light's own pixel. With one sample, d^2 = 0, k = 1: a white light
     // on white is exactly white. With 3 x 3 samples at (i + 0.5) / 3 of the pixel
-    // and the light at its centre (moved 1/384 px, kernel_modes.cpp), the offsets
+    // and the light at its centre (moved 1/384 px, modes.cpp), the offsets
     // are 0 (once), 1/3 on one axis (4 times) and on both (4 times): the mean of
     // exp(-d^2) is (1 + 4 exp(-1/9) + 4 exp(-2/9)) / 9 = 0.864701, 255 times that
     // is 220.497 (220.4987 less 0.0015 for the 1/384 px): 220, truncated or rounded.

@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 
+#include "engines/engines.hpp"
 #include "hard_support.hpp"
 #include "kernel.hpp"
 #include "raycaster/render.hpp"
@@ -163,6 +164,40 @@ TEST(Structure, NoVisibilityWorkWithoutObstaclesNoSamplingWithoutSamples) {
     render(walled, point, mode(Visibility::exact, Shading::precise, 3), &sampled);
     EXPECT_GT(sampled.walks, 9 * (sampled.pairs_considered - sampled.clear_boxes) / 2)
         << "9 samples per pair not cleared by the box test";
+}
+
+// Unsampled modes read obstacles only within the lights' reach: render() builds
+// the map there alone (cells farther out read as open), and its images equal the
+// kernel's with the whole map, on scenes larger than the faint lights' reach with
+// obstacles everywhere.
+TEST(Structure, UnsampledModesReadObstaclesOnlyWithinTheLightsReach) {
+    RenderOptions analytic = mode(Visibility::exact, Shading::precise);
+    analytic.coverage = Coverage::analytic;
+    const std::vector<RenderOptions> modes = {mode(Visibility::course, Shading::course),
+                                              mode(Visibility::exact, Shading::course),
+                                              mode(Visibility::course, Shading::precise),
+                                              mode(Visibility::exact, Shading::precise), analytic};
+    hard::Rng rng(31);
+    for (int s = 0; s < hard::scaled(300); ++s) {
+        const int w = rng.between(20, 90), h = rng.between(20, 90);
+        const Image scene = hard::random_scene(rng, w, h, rng.between(5, 45));
+        std::vector<Light> lights;
+        for (int i = 0; i < rng.between(1, 4); ++i) {
+            lights.push_back(hard::light_at(rng.between(0, w - 1), rng.between(0, h - 1), hard::palette(i),
+                                            static_cast<double>(rng.between(1, 30))));
+        }
+        const detail::ObstacleMap whole(scene);
+        std::vector<detail::PreparedLight> prepared;
+        for (const Light& l : lights) prepared.push_back(detail::prepare_light(l, whole.bounds()));
+        for (const RenderOptions& o : modes) {
+            const detail::LightKernel kernel(scene, whole, prepared, o);
+            const detail::RenderJob job{.kernel = kernel, .image = whole.bounds(), .lights = prepared};
+            RenderStats stats;
+            ASSERT_TRUE(testing::same_image(detail::run_sequential(job, stats), render(scene, lights, o)))
+                << "scene " << s << ", " << visibility_name(o.visibility) << "/" << shading_name(o.shading) << "/"
+                << coverage_name(o.coverage);
+        }
+    }
 }
 
 TEST(Structure, AReachWithNoObstacleNearIsLitWholeWithoutASweep) {

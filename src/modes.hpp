@@ -1,20 +1,12 @@
-// The accuracy modes that the 8-bit kernel (kernel.hpp) does not cover, as one
-// Kernel: precise shading (fixed point, rounded once) under course or exact
-// visibility, N x N stratified samples per pixel, and area lights of a given radius.
-// (Course shading of point lights at one sample, under either visibility, is
-// CourseKernel's.)
+// What the accuracy modes add to the course model, for the one kernel (kernel.hpp)
+// to use: precise shading's cells and its rounding, the sub-pixel sample pattern of
+// sampled lights, and how far a light reaches under each mode.
 //
-// What a render does is planned once per light (LightPlan), so that a scene only
-// pays for what it calls for:
-//   - no obstacles in the scene: no visibility work at all, every open pixel in
-//     reach is lit;
-//   - samples == 1 and radius == 0: one centre-to-centre pair per pixel, decided by
-//     the visibility sweep (visibility/sweep.hpp), no sampling code runs;
-//   - analytic coverage (point lights, one sample): the coverage sweep
-//     (visibility/coverage.hpp) gives the wholly lit pixels as runs and the partial
-//     ones with their lit fraction f; a pixel receives the contribution at its
-//     centre times f (f = 1: the same bits as exact visibility);
-//   - otherwise: sampled pairs, each decided by the exact rule on sub-pixel points.
+// Precise shading (fixed point, rounded once) works under course or exact
+// visibility; N x N stratified samples per pixel and area lights of a given radius
+// need exact visibility; analytic coverage (point lights, one sample) lights a
+// partly visible pixel by its lit fraction f (visibility/coverage.hpp), the
+// contribution at its centre times f.
 //
 // Sampling. A pixel's N x N samples sit at the centres of an N x N grid over the
 // pixel. A point light is one sample at its pixel's centre; an area light of radius
@@ -36,13 +28,13 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 #include "kernel.hpp"
 #include "raycaster/image.hpp"
 #include "raycaster/light.hpp"
 #include "raycaster/render.hpp"
+#include "visibility/exact.hpp"
 
 namespace raycaster::detail {
 
@@ -72,8 +64,6 @@ constexpr FixedColor saturating_add(FixedColor a, FixedColor b) {
 // (in fixed point) and scene value s, in integer arithmetic, halves rounded up.
 std::uint8_t precise_shade_channel(std::uint64_t illumination, std::uint8_t scene);
 
-// The largest radius (pixels) an area light may have: keeps sample coordinates far
-// inside 64-bit range and the sample pattern meaningful.
 // The largest N for --samples (N x N points per pixel).
 inline constexpr int kMaxSamples = 64;
 
@@ -83,49 +73,32 @@ inline constexpr int kMaxSamples = 64;
 // or a light radius that is not finite, is negative or exceeds kMaxLightRadius.
 void validate_modes(const RenderOptions& options, const std::vector<Light>& lights);
 
-// How one light is simulated, decided once from the options and the light.
+// How far one light reaches under the options, and whether it is sampled.
 struct LightPlan {
     bool sampled = false;      // false: one centre-to-centre pair per pixel
     std::int64_t max_d2 = -1;  // pixels whose centre is farther (squared) get nothing; -1: nothing at all
     Box reach;                 // the pixels within max_d2, clipped to the image
 };
 
-struct SamplePattern;  // the sub-pixel points of a sampled render (kernel_modes.cpp)
+// Course shading of a point (one sample): the light's own exact cull (kernel.hpp's
+// prepare_light), or the whole image without pruning. Otherwise the distance
+// beyond which no sample pair can still change a cell.
+LightPlan light_plan(const PreparedLight& light, const RenderOptions& options, Box image);
 
-class ModesKernel final : public Kernel {
-public:
-    // Precondition: validate_modes(options, lights) passed for every light rendered;
-    // `scene` and `obstacles` outlive the kernel.
-    ModesKernel(const Image& scene, const ObstacleMap& obstacles, const RenderOptions& options);
-
-    // Buffers of their own: the sums are wider than a pixel (precise) or shaded
-    // per pixel.
-    std::unique_ptr<LightBuffer> make_buffer(Box box, Image& out) const override;
-    Box reach(const PreparedLight& light) const override;
-    void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
-    // The per-light work shared by every region: the plan, the sample pattern, and
-    // for one sample per pixel the sweep's lit pixels over the light's whole reach.
-    std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;
-    void light(const PreparedLight& light, const LightSetup* setup, Box region, LightBuffer& buf,
-               RenderStats& stats) const override;
-    void shade(const LightBuffer& buf, Box region, Image& out) const override;
-
-    LightPlan light_plan(const PreparedLight& light) const;
-
-private:
-    template <class Cell>
-    void light_cell(const PreparedLight& light, const LightSetup* setup, Box region, Buffer<Cell>& acc,
-                    RenderStats& stats) const;
-    template <class Cell, class Strategy>
-    void light_point(const PreparedLight& light, const LightPlan& plan, const Strategy& visibility, Box box,
-                     Buffer<Cell>& acc, RenderStats& stats) const;
-    template <class Cell>
-    void light_sampled(const PreparedLight& light, const LightPlan& plan, const SamplePattern& pattern, Box box,
-                       Buffer<Cell>& acc, RenderStats& stats) const;
-
-    const Image& scene_;
-    const ObstacleMap& obstacles_;
-    RenderOptions options_;
+// The sub-pixel points of a sampled render, in units of 1/q pixel. q = 2 N m with m
+// even: pixel samples sit at odd multiples of m inside the pixel and light samples at
+// odd coordinates, so no point ever lies on a cell boundary (boundaries are the
+// multiples of q, which are even).
+struct SamplePattern {
+    static constexpr std::int64_t kSubdivision = 64;  // m: light samples snap to 1/(2 N m) pixel
+    std::int64_t q = 0;
+    std::vector<SubPoint> pixel_offsets;  // N x N, from the pixel's top-left corner
+    std::vector<SubPoint> light_offsets;  // from the light pixel's top-left corner
+    std::size_t pairs = 0;                // pairs per (pixel, light)
+    Box light_cells;                      // cells holding light samples, relative to the light's cell
 };
+
+// The pattern of n x n samples per pixel for a light of `radius`.
+SamplePattern make_pattern(int n, double radius);
 
 }  // namespace raycaster::detail
