@@ -73,6 +73,20 @@ inline void transpose64(std::uint64_t a[64]) {
 #endif
 }
 
+// Whether any bit within [lo, hi) of the bit row `words` is set (lo < hi), a word
+// at a time.
+inline bool any_set(const std::uint64_t* words, int lo, int hi) {
+    const std::size_t first = static_cast<std::size_t>(lo) >> 6, last = static_cast<std::size_t>(hi - 1) >> 6;
+    const std::uint64_t head = ~std::uint64_t{0} << (lo & 63);
+    const std::uint64_t tail = ~std::uint64_t{0} >> (63 - ((hi - 1) & 63));
+    if (first == last) return (words[first] & head & tail) != 0;
+    if ((words[first] & head) != 0 || (words[last] & tail) != 0) return true;
+    for (std::size_t w = first + 1; w < last; ++w) {
+        if (words[w] != 0) return true;
+    }
+    return false;
+}
+
 // Calls fn(a, b) for each maximal run [a, b) of set bits within [lo, hi) of the
 // bit row `words` (bit i is bit i & 63 of words[i >> 6]), left to right.
 template <class Fn>

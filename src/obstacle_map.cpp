@@ -213,9 +213,7 @@ bool ObstacleMap::clear(Box box) const {
         return sum_at(b.x1, b.y1) - sum_at(b.x0, b.y1) - sum_at(b.x1, b.y0) + sum_at(b.x0, b.y0) == 0;
     }
     for (int y = b.y0; y < b.y1; ++y) {
-        bool any = false;
-        for_each_solid_in_row(y, b.x0, b.x1 - 1, [&](int) { any = true; });
-        if (any) return false;
+        if (any_set(row_bits(y), b.x0, b.x1)) return false;
     }
     return true;
 }

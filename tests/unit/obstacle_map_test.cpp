@@ -227,5 +227,26 @@ TEST(Transpose64, BitCOfWordRBecomesBitROfWordC) {
     }
 }
 
+TEST(AnySet, FindsASetBitInEveryRangeOfThreeWords) {
+    // Against the definition, bit by bit: every range [lo, hi) of 192 bits, on rows
+    // with a single bit set (at every place) and on sparse random rows.
+    std::mt19937_64 rng(20261218);
+    for (int trial = 0; trial < 192 + 200; ++trial) {
+        std::uint64_t w[3] = {0, 0, 0};
+        if (trial < 192) {
+            w[trial / 64] = std::uint64_t{1} << (trial % 64);
+        } else {
+            for (auto& word : w) word = rng() & rng() & rng() & rng();
+        }
+        for (int lo = 0; lo < 192; ++lo) {
+            bool any = false;
+            for (int hi = lo + 1; hi <= 192; ++hi) {
+                any = any || ((w[(hi - 1) / 64] >> ((hi - 1) % 64)) & 1u) != 0;
+                ASSERT_EQ(detail::any_set(w, lo, hi), any) << "trial " << trial << " [" << lo << ", " << hi << ")";
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace raycaster
