@@ -1,11 +1,13 @@
 #include "kernel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
-#include <limits>
+#include <memory>
 #include <mutex>
 #include <optional>
+#include <vector>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -15,10 +17,6 @@
 #endif
 
 #include "raycaster/color.hpp"
-#include "raycaster/walk.hpp"
-#include "bits.hpp"
-#include "engines/spans.hpp"
-#include "engines/threads.hpp"
 #include "falloff_steps.hpp"
 #include "modes.hpp"
 #include "visibility/coverage.hpp"
@@ -27,7 +25,6 @@
 #include "visibility/sweep.hpp"
 
 namespace raycaster::detail {
-
 
 PreparedLight prepare_light(const Light& light, Box image) {
     PreparedLight p{light, -1, {}};
@@ -100,10 +97,9 @@ constexpr std::int64_t kStepsReceiversPerLevel = 4;
 
 // The cheapest way to rule 2 for `light` over `receivers`: a table costs max_d2 + 1
 // exp() calls, the steps about four per level, exp() per pixel one per receiver.
-Rule2Path rule2_path(const PreparedLight& prepared, Box receivers) {
-    const Light& light = prepared.light;
+Rule2Path rule2_path(std::int64_t max_d2, const Light& light, Box receivers) {
     const std::int64_t step_cost = kStepsReceiversPerLevel * FalloffSteps::levels(light.color);
-    if (prepared.max_d2 < std::min(receivers.area(), step_cost)) return Rule2Path::table;
+    if (max_d2 < std::min(receivers.area(), step_cost)) return Rule2Path::table;
     if (light.strength <= FalloffSteps::kMaxStrength && receivers.area() >= step_cost) return Rule2Path::steps;
     return Rule2Path::exp;
 }
@@ -139,7 +135,7 @@ enum class Decide {
 
 // What plan_for decides once per light and every region then reads.
 struct KernelPlan final : LightSetup {
-    LightPlan reach;  // how far the light reaches (modes.hpp); max_d2 < 0: nowhere
+    LightPlan scope;  // how far the light reaches (modes.hpp); max_d2 < 0: nowhere
     Decide decide = Decide::rule;
     VisibilityMask lit;                    // sweep
     std::optional<CoverageMap> coverage;   // coverage
@@ -217,7 +213,7 @@ LightKernel::LightKernel(const Image& scene, const ObstacleMap& obstacles, const
             lp.reach.empty()) {
             continue;
         }
-        const Rule2Path path = rule2_path(p, lp.reach);
+        const Rule2Path path = rule2_path(lp.max_d2, p.light, lp.reach);
         if (path == Rule2Path::exp) continue;
         auto it = std::find_if(rule2->shared.begin(), rule2->shared.end(),
                                [&](const auto& t) { return t->serves(path, p.light); });
@@ -227,7 +223,7 @@ LightKernel::LightKernel(const Image& scene, const ObstacleMap& obstacles, const
             (*it)->color = p.light.color;
             (*it)->strength = p.light.strength;
         }
-        (*it)->max_d2 = std::max((*it)->max_d2, p.max_d2);
+        (*it)->max_d2 = std::max((*it)->max_d2, lp.max_d2);
     }
     rule2_ = std::move(rule2);
 }
@@ -284,8 +280,8 @@ void add_saturating(Color* cells, const Color* add, std::size_t n) {
 std::unique_ptr<const LightSetup> LightKernel::plan_for(const PreparedLight& prepared, Box receivers,
                                                        RenderStats& stats) const {
     auto plan = std::make_unique<KernelPlan>();
-    plan->reach = light_plan(prepared, options_, obstacles_.bounds());
-    const LightPlan& p = plan->reach;
+    plan->scope = light_plan(prepared, options_, obstacles_.bounds());
+    const LightPlan& p = plan->scope;
     if (p.max_d2 < 0 || receivers.empty()) return plan;  // it lights nothing there
     const Light& light = prepared.light;
     if (p.sampled) {
@@ -319,17 +315,17 @@ std::unique_ptr<const LightSetup> LightKernel::plan_for(const PreparedLight& pre
     }
     if (options_.shading != Shading::course) return plan;
     // Course shading's rule 2 for the runs: a table, steps, or exp() per pixel.
-    const Rule2Path path = rule2_path(prepared, receivers);
-    Rule2::Shared* shared = path == Rule2Path::exp ? nullptr : rule2_->find(path, light, prepared.max_d2);
+    const Rule2Path path = rule2_path(p.max_d2, light, receivers);
+    Rule2::Shared* shared = path == Rule2Path::exp ? nullptr : rule2_->find(path, light, p.max_d2);
     switch (path) {
         case Rule2Path::table:
             // One entry more, so that the runs may read each entry as four bytes.
-            plan->by_d2.resize(static_cast<std::size_t>(prepared.max_d2) + 2);
+            plan->by_d2.resize(static_cast<std::size_t>(p.max_d2) + 2);
             if (shared) {
                 contributions(light.color, shared->falloff.data(), plan->by_d2.size() - 1, plan->by_d2.data());
                 break;
             }
-            for (std::int64_t d2 = 0; d2 <= prepared.max_d2; ++d2) {
+            for (std::int64_t d2 = 0; d2 <= p.max_d2; ++d2) {
                 plan->by_d2[static_cast<std::size_t>(d2)] = contribution(light.color, falloff(d2, light.strength));
             }
             break;
@@ -337,7 +333,7 @@ std::unique_ptr<const LightSetup> LightKernel::plan_for(const PreparedLight& pre
             if (shared) {
                 plan->steps = &*shared->steps;
             } else {
-                plan->steps = &plan->own_steps.emplace(light.color, light.strength, prepared.max_d2);
+                plan->steps = &plan->own_steps.emplace(light.color, light.strength, p.max_d2);
             }
             break;
         case Rule2Path::exp: break;
@@ -369,6 +365,15 @@ void LightKernel::light(const PreparedLight& prepared, const LightSetup* plan, B
 
 namespace {
 
+// The calling thread's line of contributions, with room for `width` pixels and a
+// spare entry for the table's four-byte copies; kept from one light to the next (a
+// faint light's rows are short).
+std::vector<Color>& line_of(std::size_t width) {
+    thread_local std::vector<Color> line;
+    if (line.size() < width + 1) line.resize(width + 1);
+    return line;
+}
+
 // Course shading's rule 2 added into acc for the pixels of `box` that `lit` holds
 // (within the light's reach), run by run: each run's contributions into a line,
 // from the plan's steps, its table or exp(), then added to the cells as bytes.
@@ -376,10 +381,8 @@ template <class Mask>
 void add_runs(const Mask& lit, const KernelPlan& plan, const Light& light, Box box, Buffer<Color>& acc,
               RenderStats& stats) {
     const PixelLocation from = light.position;
-    const std::int64_t max_d2 = plan.reach.max_d2;
-    thread_local std::vector<Color> line;  // each thread's, kept: a faint light's rows are short
-    const auto width = static_cast<std::size_t>(box.x1 - box.x0);
-    if (line.size() < width + 1) line.resize(width + 1);  // a spare entry for the table's four-byte copies
+    const std::int64_t max_d2 = plan.scope.max_d2;
+    std::vector<Color>& line = line_of(static_cast<std::size_t>(box.x1 - box.x0));
     if (plan.steps) {
         // Along a row d^2 falls towards the light's column and rises after it, so
         // the steps' cursor only ever moves one way in each half.
@@ -429,7 +432,7 @@ template <class Mask>
 void add_runs(const Mask& lit, const KernelPlan& plan, const Light& light, Box box, Buffer<FixedColor>& acc,
               RenderStats& stats) {
     const PixelLocation from = light.position;
-    accumulate_runs(lit, box, from, plan.reach.max_d2, acc, stats, [&](FixedColor* cells, int y, int a, int b) {
+    accumulate_runs(lit, box, from, plan.scope.max_d2, acc, stats, [&](FixedColor* cells, int y, int a, int b) {
         const std::int64_t dy = y - from.y;
         for (int x = a; x < b; ++x) {
             const std::int64_t dx = x - from.x;
@@ -464,7 +467,7 @@ void light_by_rule(const ObstacleMap& obstacles, Visibility visibility, const Li
 // Every sample pair of every pixel of `box` (modes.hpp), each segment decided by
 // the exact traversal unless no obstacle lies in the box it spans.
 template <class Cell>
-void light_by_samples(const ObstacleMap& obstacles, bool prune, const Light& light, const LightPlan& reach,
+void light_by_samples(const ObstacleMap& obstacles, bool prune, const Light& light, const LightPlan& scope,
                       const SamplePattern& pattern, Box box, Buffer<Cell>& acc, RenderStats& stats) {
     const PixelLocation from = light.position;
     const std::int64_t q = pattern.q;
@@ -476,7 +479,7 @@ void light_by_samples(const ObstacleMap& obstacles, bool prune, const Light& lig
                           from.x + pattern.light_cells.x1, from.y + pattern.light_cells.y1};
     VisibilityCounts counts;
     const auto full = [](const Cell& c) { return saturated(c); };
-    for_each_receiver(obstacles, acc, box, from, reach.max_d2, prune, full, stats,
+    for_each_receiver(obstacles, acc, box, from, scope.max_d2, prune, full, stats,
                       [&](int x, int y, std::int64_t, Cell& sum) {
         // Every segment lies in the box spanned by the pixel and the light samples'
         // cells; with no obstacle there, none can be blocked.
@@ -510,9 +513,9 @@ template <class Cell>
 void LightKernel::light_cells(const PreparedLight& prepared, const LightSetup& setup, Box region, Buffer<Cell>& acc,
                               RenderStats& totals) const {
     const auto& plan = static_cast<const KernelPlan&>(setup);
-    const LightPlan& reach = plan.reach;
-    if (reach.max_d2 < 0) return;
-    const Box box = region.intersect(reach.reach);
+    const LightPlan& scope = plan.scope;
+    if (scope.max_d2 < 0) return;
+    const Box box = region.intersect(scope.reach);
     if (box.empty()) return;
     // Counted locally: the buffer's byte stores could alias the caller's counters
     // and would keep the compiler from holding them in registers.
@@ -520,10 +523,10 @@ void LightKernel::light_cells(const PreparedLight& prepared, const LightSetup& s
     const Light& light = prepared.light;
     switch (plan.decide) {
         case Decide::rule:
-            light_by_rule(obstacles_, options_.visibility, light, reach.max_d2, box, acc, stats);
+            light_by_rule(obstacles_, options_.visibility, light, scope.max_d2, box, acc, stats);
             break;
         case Decide::samples:
-            light_by_samples(obstacles_, options_.prune, light, reach, *plan.pattern, box, acc, stats);
+            light_by_samples(obstacles_, options_.prune, light, scope, *plan.pattern, box, acc, stats);
             break;
         case Decide::whole_reach:
             add_runs(WholeReach{}, plan, light, box, acc, stats);

@@ -3,161 +3,20 @@
 #pragma once
 
 #include <algorithm>
-#include <atomic>
-#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <utility>
 #include <vector>
 
 #include "bits.hpp"
+#include "box.hpp"
+#include "obstacle_map.hpp"
 #include "raycaster/image.hpp"
 #include "raycaster/light.hpp"
 #include "raycaster/render.hpp"
 #include "raycaster/zeroed_array.hpp"
 
 namespace raycaster::detail {
-
-// floor(sqrt(v)) for 0 <= v < 2^62, exactly (the double estimate corrected by integers).
-inline std::int64_t integer_sqrt(std::int64_t v) {
-    auto r = static_cast<std::int64_t>(std::sqrt(static_cast<double>(v)));
-    while (r > 0 && r * r > v) --r;
-    while ((r + 1) * (r + 1) <= v) ++r;
-    return r;
-}
-
-// An inclusive-exclusive pixel rectangle [x0, x1) x [y0, y1).
-struct Box {
-    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-
-    constexpr bool empty() const { return x0 >= x1 || y0 >= y1; }
-    constexpr std::int64_t area() const {
-        return empty() ? 0 : std::int64_t{x1 - x0} * std::int64_t{y1 - y0};
-    }
-    constexpr Box intersect(Box o) const {
-        return {std::max(x0, o.x0), std::max(y0, o.y0), std::min(x1, o.x1), std::min(y1, o.y1)};
-    }
-    // The smallest box holding both; an empty box is ignored.
-    constexpr Box unite(Box o) const {
-        if (empty()) return o;
-        if (o.empty()) return *this;
-        return {std::min(x0, o.x0), std::min(y0, o.y0), std::max(x1, o.x1), std::max(y1, o.y1)};
-    }
-};
-
-// The scene's obstacles, looked up by the kernels: solid cells as bits in rows and
-// in columns (so that a scan for the next solid cell along a row or a column reads
-// 64 cells a word), and optionally a summed-area table, so that "is there any
-// obstacle in this box" costs four reads.
-class ObstacleMap {
-public:
-    // Bits and the summed-area table (4 bytes per pixel) over the whole image.
-    explicit ObstacleMap(const Image& scene);
-
-    // Bits only, and only near `active`, so the cost follows the lights' reach:
-    // they hold within the active boxes grown by two pixels. Farther out cells read
-    // as open and any() does not count them, so callers must not ask there.
-    ObstacleMap(const Image& scene, const std::vector<Box>& active);
-
-    // As above, but built only by build(), which the threads of an engine share.
-    // `scene` must outlive the building.
-    struct Deferred {};
-    ObstacleMap(const Image& scene, const std::vector<Box>& active, Deferred);
-
-    // Builds the parts (bands of 64 rows) that no thread has taken yet, then waits
-    // until every part is built: a thread may read the map once this returns. Any
-    // number of threads may call it, at once and more than once; a thread that comes
-    // late finds it all built and returns at once.
-    void build();
-
-    int width() const { return width_; }
-    int height() const { return height_; }
-    Box bounds() const { return {0, 0, width_, height_}; }
-
-    // Cells outside the image are open (the walk never needs them; see walk.hpp).
-    bool solid(int x, int y) const {
-        return x >= 0 && y >= 0 && x < width_ && y < height_ && solid_unchecked(x, y);
-    }
-    bool solid_unchecked(int x, int y) const {
-        const std::uint64_t word = row_bits(y)[static_cast<std::size_t>(x) >> 6];
-        return ((word >> (x & 63)) & 1u) != 0;
-    }
-    // Row y's bits (0 <= y < height): bit x & 63 of word x >> 6 is cell (x, y).
-    const std::uint64_t* row_bits(int y) const {
-        return row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
-    }
-
-    // Calls fn(x) for each solid cell (x, y) with x0 <= x <= x1, in increasing x;
-    // cells outside the image are open.
-    template <class Fn>
-    void for_each_solid_in_row(int y, int x0, int x1, Fn&& fn) const {
-        if (y < 0 || y >= height_) return;
-        scan(row_bits_, row_words_, y, std::max(x0, 0), std::min(x1, width_ - 1), fn);
-    }
-    // Calls fn(a, b) for each run [a, b) of solid cells of row y within [x0, x1),
-    // left to right (0 <= y < height, 0 <= x0, x1 <= width).
-    template <class Fn>
-    void for_each_solid_run(int y, int x0, int x1, Fn&& fn) const {
-        for_each_set_run(row_bits(y), x0, x1, fn);
-    }
-    // Calls fn(y) for each solid cell (x, y) with y0 <= y <= y1, in increasing y.
-    template <class Fn>
-    void for_each_solid_in_column(int x, int y0, int y1, Fn&& fn) const {
-        if (x < 0 || x >= width_) return;
-        scan(column_bits_, column_words_, x, std::max(y0, 0), std::min(y1, height_ - 1), fn);
-    }
-
-    // Whether the bits are found sixteen pixels at a time (SSSE3, where the CPU has
-    // it) rather than one by one; both give the same bits.
-    static bool vectorised();
-
-    // True when no obstacle lies in `box` clipped to the image: O(1) with the
-    // summed-area table, O(area) without.
-    bool clear(Box box) const;
-    bool any() const { return any_.load(std::memory_order_relaxed); }
-
-private:
-    std::uint32_t sum_at(int x, int y) const {  // obstacles in [0, x) x [0, y)
-        return table_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_ + 1) +
-                      static_cast<std::size_t>(x)];
-    }
-    // The set bits a..b (inclusive) of line `line` of a bit table, in order.
-    template <class Fn>
-    static void scan(const ZeroedArray<std::uint64_t>& bits, std::size_t words, int line, int a, int b, Fn& fn) {
-        if (a > b) return;
-        const std::uint64_t* w = bits.data() + static_cast<std::size_t>(line) * words;
-        std::size_t k = static_cast<std::size_t>(a) >> 6;
-        const std::size_t last = static_cast<std::size_t>(b) >> 6;
-        std::uint64_t word = w[k] & (~std::uint64_t{0} << (a & 63));
-        for (;;) {
-            if (k == last) word &= ~std::uint64_t{0} >> (63 - (b & 63));
-            while (word != 0) {
-                fn(static_cast<int>((k << 6) + static_cast<std::size_t>(__builtin_ctzll(word))));
-                word &= word - 1;
-            }
-            if (k == last) return;
-            word = w[++k];
-        }
-    }
-
-    int width_;
-    int height_;
-    void allocate();
-    void build_part(std::size_t part);
-    bool mark_solid(const Image& scene, Box run);  // the row bits of `run`; true if some cell is solid
-    void build_columns(std::size_t block_row);     // the column bits of areas_ in rows 64 block_row..
-    void build_summed_area();
-
-    const Image* scene_ = nullptr;  // while building
-    std::vector<Box> areas_;        // where the bits hold (within the image)
-    std::atomic<std::size_t> next_part_{0}, parts_built_{0};
-    std::atomic<bool> any_{false};  // some cell is solid
-    // Zeroed storage (zeroed_array.hpp): with active boxes only their pages are written.
-    std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
-    ZeroedArray<std::uint64_t> row_bits_;     // bit x of row y: (x, y) is solid
-    ZeroedArray<std::uint64_t> column_bits_;  // bit y of column x: (x, y) is solid
-    ZeroedArray<std::uint32_t> table_;  // (width + 1) x (height + 1) prefix sums
-};
 
 // A light with what the kernel derives from it once per render.
 struct PreparedLight {
@@ -178,8 +37,8 @@ std::int64_t farthest_d2(PixelLocation at, Box image);
 Box box_within(PixelLocation at, std::int64_t d2, Box image);
 
 // Light accumulated over a box of pixels, row-major. What a cell holds depends on
-// the kernel (8-bit saturating channels for the course model); engines only ever
-// create, fill and shade buffers through a Kernel.
+// the shading (8-bit saturating channels for the course's, fixed point for precise
+// shading); engines only ever create, fill and shade buffers through a Kernel.
 class LightBuffer {
 public:
     explicit LightBuffer(Box box) : box_(box) {}
@@ -374,7 +233,8 @@ private:
     std::int64_t half_ = -1;  // the last row's half-width; -1: none yet
 };
 
-// The loop every kernel runs over a light's box: visits each pixel the light could
+// The loop over a light's box of the kernel's per-pair paths (the rule, samples):
+// visits each pixel the light could
 // still change, counting the others into `stats` (pairs_considered, obstacle_pixels,
 // culled_by_radius, saturated). A pixel is skipped when d^2 exceeds max_d2 (pass
 // INT64_MAX for no cull; counted as culled, solid or not, since the cull is found

@@ -81,7 +81,6 @@ SamplePattern make_pattern(int n, double radius) {
     return s;
 }
 
-
 std::uint8_t precise_shade_channel(std::uint64_t illumination, std::uint8_t scene) {
     const std::uint64_t i = std::min(illumination, FixedColor::kCap);
     // i * s <= 255 * 2^32 * 255 < 2^56: exact in 64 bits.

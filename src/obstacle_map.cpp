@@ -1,5 +1,7 @@
-// The obstacle map (kernel.hpp): the scene's solid cells as row and column bits,
-// built band by band by the threads of a render, and its summed-area table.
+// The obstacle map: the scene's solid cells as row and column bits, built band by
+// band by the threads of a render, and its summed-area table.
+#include "obstacle_map.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
@@ -12,7 +14,6 @@
 #include "bits.hpp"
 #include "engines/spans.hpp"
 #include "engines/threads.hpp"
-#include "kernel.hpp"
 #include "raycaster/color.hpp"
 
 namespace raycaster::detail {

@@ -106,8 +106,9 @@ struct RenderStats {
                                          // the sweep lights solid pixels too, and they shade to black)
     std::uint64_t saturated = 0;         // pairs skipped because the pixel was already white (sampled modes)
     std::uint64_t adjacent = 0;          // pairs lit because P is within one pixel of L (walking paths)
-    std::uint64_t clear_boxes = 0;       // pairs lit because no obstacle lies between light and pixel
-                                         // (sampled modes)
+    std::uint64_t clear_boxes = 0;       // pairs lit because no obstacle lies between light and pixel:
+                                         // a whole reach found clear, or a sampled pixel's box (0 when
+                                         // the scene has no obstacle near its lights: nothing is tested)
     std::uint64_t lit = 0;               // pairs that received the light
     std::uint64_t shadowed = 0;          // pairs within the cull found in shadow (solid pixels included
                                          // on the sweep's paths)
