@@ -774,7 +774,8 @@ IMPLEMENTATION = (
 IMPLEMENTATION_ACCURACY = (
     "Beyond the course model, options choose exact visibility (the open segment between the two pixel centres, "
     "decided in integers by the same sweep), precise shading (every light summed in fixed point, rounded once), N x N "
-    "samples per pixel, and area lights (a radius), sampled for soft shadows.")
+    "samples per pixel, and area lights (a radius), sampled for soft shadows. An approximate 'fast' visibility "
+    "mode (and the 'draft' quality) was retired once the exact sweep cost less than it and erred less.")
 
 SETUP_FIXED = (
     "The harness `timing` generates seeded scenes (discs of obstacles added until the density is reached, lights "
