@@ -234,9 +234,8 @@ private:
 };
 
 // The loop over a light's box of the kernel's per-pair paths (the rule, samples):
-// visits each pixel the light could
-// still change, counting the others into `stats` (pairs_considered, obstacle_pixels,
-// culled_by_radius, saturated). A pixel is skipped when d^2 exceeds max_d2 (pass
+// visits each pixel the light could still change, counting the others into
+// `stats` (pairs_considered, obstacle_pixels, culled_by_radius, saturated). A pixel is skipped when d^2 exceeds max_d2 (pass
 // INT64_MAX for no cull; counted as culled, solid or not, since the cull is found
 // a row at a time), when it is solid, or, with skip_saturated, when
 // is_saturated(its cell) holds. Calls visit(x, y, d2, cell) for the rest.
