@@ -122,6 +122,13 @@ void add_light(FixedColor& sum, Color color, double k) {
 bool saturated(Color c) { return c == kWhite; }
 bool saturated(const FixedColor& c) { return c.saturated(); }
 
+// Whether a light's lit runs take course shading's rule 2 from a table, steps or
+// exp() (LightKernel::Rule2): course shading of a point that reaches something,
+// with pruning.
+bool course_runs(const RenderOptions& options, const LightPlan& plan) {
+    return options.shading == Shading::course && options.prune && !plan.sampled && plan.max_d2 >= 0;
+}
+
 double falloff_at(const Light& light, std::int64_t d2) { return std::exp(-static_cast<double>(d2) / light.strength); }
 
 // How a plan decides which of its light's pixels are lit.
@@ -207,12 +214,8 @@ LightKernel::LightKernel(const Image& scene, const ObstacleMap& obstacles, const
     : scene_(scene), obstacles_(obstacles), options_(options) {
     auto rule2 = std::make_unique<Rule2>();
     for (const PreparedLight& p : lights) {
-        // Only course shading's pruned runs of a point read the tables.
         const LightPlan lp = light_plan(p, options_, obstacles_.bounds());
-        if (options_.shading != Shading::course || !options_.prune || lp.sampled || lp.max_d2 < 0 ||
-            lp.reach.empty()) {
-            continue;
-        }
+        if (!course_runs(options_, lp) || lp.reach.empty()) continue;
         const Rule2Path path = rule2_path(lp.max_d2, p.light, lp.reach);
         if (path == Rule2Path::exp) continue;
         auto it = std::find_if(rule2->shared.begin(), rule2->shared.end(),
@@ -313,7 +316,7 @@ std::unique_ptr<const LightSetup> LightKernel::plan_for(const PreparedLight& pre
                                      counts);
         add_sweep_counts(stats, counts);
     }
-    if (options_.shading != Shading::course) return plan;
+    if (!course_runs(options_, p)) return plan;
     // Course shading's rule 2 for the runs: a table, steps, or exp() per pixel.
     const Rule2Path path = rule2_path(p.max_d2, light, receivers);
     Rule2::Shared* shared = path == Rule2Path::exp ? nullptr : rule2_->find(path, light, p.max_d2);
