@@ -64,12 +64,25 @@ std::int64_t FalloffSteps::levels(Color color) {
     return n;
 }
 
+std::int64_t FalloffSteps::levels(Color color, double strength, std::int64_t max_d2) {
+    if (max_d2 < 0) return 0;
+    std::int64_t n = 0;
+    for (const std::uint8_t c : DistinctChannels(color)) n += c - scale_channel(c, falloff(max_d2, strength));
+    return n;
+}
+
 FalloffSteps::FalloffSteps(Color color, double strength, std::int64_t max_d2) {
     assert(strength > 0 && strength <= kMaxStrength);
     assert(max_d2 < (std::int64_t{1} << 62));
     if (max_d2 >= 0) {
         for (const std::uint8_t c : DistinctChannels(color)) {
-            for (int level = 1; level <= c; ++level) last_.push_back(last_at_level(c, level, strength, max_d2));
+            // The levels a channel still gives at max_d2 last to max_d2 (the
+            // contribution only falls with d^2): only those it drops below are searched.
+            const int kept = scale_channel(c, falloff(max_d2, strength));
+            if (kept > 0) last_.push_back(max_d2);
+            for (int level = kept + 1; level <= c; ++level) {
+                last_.push_back(last_at_level(c, level, strength, max_d2));
+            }
         }
     }
     std::sort(last_.begin(), last_.end());

@@ -24,12 +24,17 @@ public:
     static constexpr double kMaxStrength = 1099511627776.0;  // 2^40
 
     // The steps for d^2 in [0, max_d2]; beyond max_d2 the contribution is taken to
-    // be 0, which prepare_light's max_d2 guarantees. Needs 0 < strength <= kMaxStrength
+    // be 0, which prepare_light's max_d2 guarantees (a smaller max_d2, the farthest
+    // pixel a light reaches, makes steps exact up to there only). Needs 0 < strength <= kMaxStrength
     // and max_d2 < 2^62 (a light's reach within an image; the search adds to it).
     FalloffSteps(Color color, double strength, std::int64_t max_d2);
 
-    // The levels searched for `color`: the sum of its distinct channel values.
+    // The levels of `color`: the sum of its distinct channel values.
     static std::int64_t levels(Color color);
+    // The levels searched for the steps of d^2 in [0, max_d2]: those that some
+    // distinct channel drops below by max_d2 (all of them for a reach that ends
+    // where the light does; fewer for a bound on what a light reaches).
+    static std::int64_t levels(Color color, double strength, std::int64_t max_d2);
 
     // How many steps there are (the table's size).
     std::size_t size() const { return last_.size(); }

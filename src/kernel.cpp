@@ -95,12 +95,14 @@ struct WholeReach {
 // white light, 255 levels): with fewer receivers than that, exp() per pixel is cheaper.
 constexpr std::int64_t kStepsReceiversPerLevel = 4;
 
-// The cheapest way to rule 2 for `light` over `receivers`: a table costs max_d2 + 1
-// exp() calls, the steps about four per level, exp() per pixel one per receiver.
-Rule2Path rule2_path(std::int64_t max_d2, const Light& light, Box receivers) {
-    const std::int64_t step_cost = kStepsReceiversPerLevel * FalloffSteps::levels(light.color);
-    if (max_d2 < std::min(receivers.area(), step_cost)) return Rule2Path::table;
-    if (light.strength <= FalloffSteps::kMaxStrength && receivers.area() >= step_cost) return Rule2Path::steps;
+// The cheapest way to rule 2 for `light` over `receivers` pixels at d^2 up to
+// max_d2: a table costs max_d2 + 1 exp() calls, the steps about four per level
+// searched, exp() per pixel one per receiver.
+Rule2Path rule2_path(std::int64_t max_d2, const Light& light, std::int64_t receivers) {
+    const std::int64_t step_cost =
+        kStepsReceiversPerLevel * FalloffSteps::levels(light.color, light.strength, max_d2);
+    if (max_d2 < std::min(receivers, step_cost)) return Rule2Path::table;
+    if (light.strength <= FalloffSteps::kMaxStrength && receivers >= step_cost) return Rule2Path::steps;
     return Rule2Path::exp;
 }
 
@@ -178,6 +180,13 @@ struct LightKernel::Rule2 {
         bool serves(Rule2Path p, const Light& light) const {
             return p == path && strength == light.strength && (path == Rule2Path::table || color == light.color);
         }
+        void ensure_built() {
+            if (built.load(std::memory_order_acquire)) return;
+            const std::lock_guard<std::mutex> lock(building);
+            if (built.load(std::memory_order_relaxed)) return;
+            build();  // a throw leaves it unbuilt, for the next caller
+            built.store(true, std::memory_order_release);
+        }
         void build() {
             if (path == Rule2Path::steps) {
                 steps.emplace(color, strength, max_d2);
@@ -191,19 +200,11 @@ struct LightKernel::Rule2 {
     };
     std::vector<std::unique_ptr<Shared>> shared;
 
-    // The table for `light` on `path` that reaches at least max_d2, built now if it
-    // was not; nullptr when there is none.
-    Shared* find(Rule2Path path, const Light& light, std::int64_t max_d2) const {
+    // The table for `light` on `path` that reaches at least max_d2 (built or not);
+    // nullptr when there is none.
+    Shared* match(Rule2Path path, const Light& light, std::int64_t max_d2) const {
         for (const auto& t : shared) {
-            if (!t->serves(path, light) || t->max_d2 < max_d2) continue;
-            if (!t->built.load(std::memory_order_acquire)) {
-                const std::lock_guard<std::mutex> lock(t->building);
-                if (!t->built.load(std::memory_order_relaxed)) {
-                    t->build();  // a throw leaves it unbuilt, for the next caller
-                    t->built.store(true, std::memory_order_release);
-                }
-            }
-            return t.get();
+            if (t->serves(path, light) && t->max_d2 >= max_d2) return t.get();
         }
         return nullptr;
     }
@@ -216,7 +217,7 @@ LightKernel::LightKernel(const Image& scene, const ObstacleMap& obstacles, const
     for (const PreparedLight& p : lights) {
         const LightPlan lp = light_plan(p, options_, obstacles_.bounds());
         if (!course_runs(options_, lp) || lp.reach.empty()) continue;
-        const Rule2Path path = rule2_path(lp.max_d2, p.light, lp.reach);
+        const Rule2Path path = rule2_path(lp.max_d2, p.light, lp.reach.area());
         if (path == Rule2Path::exp) continue;
         auto it = std::find_if(rule2->shared.begin(), rule2->shared.end(),
                                [&](const auto& t) { return t->serves(path, p.light); });
@@ -301,6 +302,10 @@ std::unique_ptr<const LightSetup> LightKernel::plan_for(const PreparedLight& pre
     // its edge may test (walk.hpp), is lit whole under either model (and every
     // pixel in it wholly): no sweep.
     const Box r = p.reach;
+    // What the lit runs will hold: every pixel of the receivers within the reach,
+    // or, after a visibility sweep, the pixels it set, out to the farthest of them.
+    std::int64_t lit_d2 = p.max_d2;
+    std::int64_t lit_pixels = receivers.area();
     if (!obstacles_.any() || obstacles_.clear(Box{r.x0 - 1, r.y0 - 1, r.x1 + 1, r.y1 + 1})) {
         plan->decide = Decide::whole_reach;
     } else if (analytic) {
@@ -315,20 +320,31 @@ std::unique_ptr<const LightSetup> LightKernel::plan_for(const PreparedLight& pre
                                      options_.visibility == Visibility::exact ? SweepModel::exact : SweepModel::course,
                                      counts);
         add_sweep_counts(stats, counts);
+        lit_d2 = std::min(lit_d2, counts.farthest_d2);
+        lit_pixels = static_cast<std::int64_t>(counts.pixels);
     }
-    if (!course_runs(options_, p)) return plan;
-    // Course shading's rule 2 for the runs: a table, steps, or exp() per pixel.
-    const Rule2Path path = rule2_path(p.max_d2, light, receivers);
-    Rule2::Shared* shared = path == Rule2Path::exp ? nullptr : rule2_->find(path, light, p.max_d2);
+    if (!course_runs(options_, p) || lit_d2 < 0) return plan;
+    // Course shading's rule 2 for the runs, exact for d^2 up to lit_d2: a table,
+    // steps, or exp() per pixel. Shared steps cover their lights' whole reach; a
+    // light whose lit pixels end nearer takes steps of its own when those need
+    // fewer searches, unless the shared ones are built already.
+    const Rule2Path path = rule2_path(lit_d2, light, lit_pixels);
+    Rule2::Shared* shared = path == Rule2Path::exp ? nullptr : rule2_->match(path, light, lit_d2);
+    if (shared && path == Rule2Path::steps && !shared->built.load(std::memory_order_acquire) &&
+        FalloffSteps::levels(light.color, light.strength, lit_d2) <
+            FalloffSteps::levels(light.color, light.strength, shared->max_d2)) {
+        shared = nullptr;
+    }
+    if (shared) shared->ensure_built();
     switch (path) {
         case Rule2Path::table:
             // One entry more, so that the runs may read each entry as four bytes.
-            plan->by_d2.resize(static_cast<std::size_t>(p.max_d2) + 2);
+            plan->by_d2.resize(static_cast<std::size_t>(lit_d2) + 2);
             if (shared) {
                 contributions(light.color, shared->falloff.data(), plan->by_d2.size() - 1, plan->by_d2.data());
                 break;
             }
-            for (std::int64_t d2 = 0; d2 <= p.max_d2; ++d2) {
+            for (std::int64_t d2 = 0; d2 <= lit_d2; ++d2) {
                 plan->by_d2[static_cast<std::size_t>(d2)] = contribution(light.color, falloff(d2, light.strength));
             }
             break;
@@ -336,7 +352,7 @@ std::unique_ptr<const LightSetup> LightKernel::plan_for(const PreparedLight& pre
             if (shared) {
                 plan->steps = &*shared->steps;
             } else {
-                plan->steps = &plan->own_steps.emplace(light.color, light.strength, p.max_d2);
+                plan->steps = &plan->own_steps.emplace(light.color, light.strength, lit_d2);
             }
             break;
         case Rule2Path::exp: break;
@@ -555,6 +571,7 @@ void LightKernel::light_cells(const PreparedLight& prepared, const LightSetup& s
                 plan.coverage->for_each_partial(y, box.x0, box.x1, [&](int x, double f) {
                     ++partial;
                     const std::int64_t dx = x - from.x;
+                    acc.touch(y, x, x + 1);
                     add_light(acc.at(x, y), light.color, falloff_at(light, dx * dx + dy * dy) * f);
                 });
             }
@@ -676,13 +693,26 @@ void contributions(Color color, const float* k, std::size_t n, Color* out) {
     for (; i < n; ++i) out[i] = contribution(color, k[i]);
 }
 
+namespace {
+
+// The pixels of row y of `region` that some light added to (Buffer::touch): the
+// rest hold nothing and stay black.
+template <class Cell>
+std::pair<int, int> lit_span(const Buffer<Cell>& acc, Box region, int y) {
+    const auto [a, b] = acc.touched(y);
+    return {std::max(a, region.x0), std::min(b, region.x1)};
+}
+
+}  // namespace
+
 void LightKernel::shade(const LightBuffer& buffer, Box region, Image& out) const {
     static_assert(sizeof(Color) == 3, "Color is three packed bytes");
     if (region.empty()) return;
     if (options_.shading == Shading::precise) {
         const auto& acc = static_cast<const Buffer<FixedColor>&>(buffer);
         for (int y = region.y0; y < region.y1; ++y) {
-            for (int x = region.x0; x < region.x1; ++x) {
+            const auto [x0, x1] = lit_span(acc, region, y);
+            for (int x = x0; x < x1; ++x) {
                 if (obstacles_.solid_unchecked(x, y)) continue;  // black, as `out` is already
                 const Color s = scene_.at(x, y);
                 const FixedColor& i = acc.at(x, y);
@@ -693,15 +723,18 @@ void LightKernel::shade(const LightBuffer& buffer, Box region, Image& out) const
         return;
     }
     // The buffer is `out` itself (make_buffer): each pixel's light becomes its colour.
-    const auto n = static_cast<std::size_t>(region.x1 - region.x0);
+    const auto& acc = static_cast<const Buffer<Color>&>(buffer);
     for (int y = region.y0; y < region.y1; ++y) {
-        Color* light = &out.at(region.x0, y);
+        const auto [x0, x1] = lit_span(acc, region, y);
+        if (x0 >= x1) continue;
+        Color* light = &out.at(x0, y);
         const Color* scene = scene_.pixels().data() +
                              static_cast<std::size_t>(y) * static_cast<std::size_t>(scene_.width()) +
-                             static_cast<std::size_t>(region.x0);
-        shade_channels(reinterpret_cast<std::uint8_t*>(light), reinterpret_cast<const std::uint8_t*>(scene), 3 * n);
+                             static_cast<std::size_t>(x0);
+        shade_channels(reinterpret_cast<std::uint8_t*>(light), reinterpret_cast<const std::uint8_t*>(scene),
+                       3 * static_cast<std::size_t>(x1 - x0));
         // The sweep may have lit solid pixels (sweep.hpp): they are black.
-        obstacles_.for_each_solid_run(y, region.x0, region.x1, [&](int a, int b) {
+        obstacles_.for_each_solid_run(y, x0, x1, [&](int a, int b) {
             std::memset(static_cast<void*>(&out.at(a, y)), 0, 3 * static_cast<std::size_t>(b - a));
         });
     }

@@ -68,7 +68,8 @@ public:
         : LightBuffer(box),
           cells_(static_cast<std::size_t>(std::max<std::int64_t>(box.area(), 0))),
           origin_(cells_.data()),
-          stride_(static_cast<std::size_t>(std::max(box.x1 - box.x0, 0))) {}
+          stride_(static_cast<std::size_t>(std::max(box.x1 - box.x0, 0))),
+          touched_(untouched(box)) {}
 
     // The cells of `box` inside `image`, whose rows are `image_width` cells long and
     // which must be zero in the box: the light is summed where it will be shaded.
@@ -77,12 +78,36 @@ public:
           origin_(box.empty() ? image
                               : image + static_cast<std::size_t>(box.y0) * static_cast<std::size_t>(image_width) +
                                     static_cast<std::size_t>(box.x0)),
-          stride_(static_cast<std::size_t>(image_width)) {}
+          stride_(static_cast<std::size_t>(image_width)),
+          touched_(untouched(box)) {}
 
     Cell& at(int x, int y) { return origin_[index(x, y)]; }
     const Cell& at(int x, int y) const { return origin_[index(x, y)]; }
 
+    // Which cells of each row may hold light: whatever adds to cells [x0, x1) of row
+    // y marks them (touch), and shading reads only the span of each row marked so
+    // far. A cell outside it holds nothing and shades to black, as the output
+    // already is, so shading costs what the lights reached, not the box.
+    void touch(int y, int x0, int x1) {
+        Span& s = touched_[static_cast<std::size_t>(y - box().y0)];
+        s.x0 = std::min(s.x0, x0);
+        s.x1 = std::max(s.x1, x1);
+    }
+    // The marked span of row y, [x0, x1); x0 >= x1 when nothing was added there.
+    std::pair<int, int> touched(int y) const {
+        const Span& s = touched_[static_cast<std::size_t>(y - box().y0)];
+        return {s.x0, s.x1};
+    }
+
 private:
+    struct Span {
+        int x0, x1;
+    };
+    static std::vector<Span> untouched(Box box) {
+        const auto rows = static_cast<std::size_t>(std::max(box.y1 - box.y0, 0));
+        return std::vector<Span>(rows, Span{.x0 = box.x1, .x1 = box.x0});
+    }
+
     std::size_t index(int x, int y) const {
         return static_cast<std::size_t>(y - box().y0) * stride_ + static_cast<std::size_t>(x - box().x0);
     }
@@ -90,6 +115,7 @@ private:
     ZeroedArray<Cell> cells_;  // empty for a view
     Cell* origin_;             // cell (box.x0, box.y0)
     std::size_t stride_;       // cells from one row to the next
+    std::vector<Span> touched_;  // by row
 };
 
 // Work for one light that does not depend on the region being lit (its visibility
@@ -253,6 +279,7 @@ void for_each_receiver(const ObstacleMap& obstacles, Buffer<Cell>& acc, Box box,
         const auto [x0, x1] = row_within(box, from, max_d2, y);
         culled += static_cast<std::uint64_t>(width - (x1 - x0));
         if (x0 >= x1) continue;
+        acc.touch(y, x0, x1);
         const std::uint64_t* bits = obstacles.row_bits(y);
         Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)
         for (int x = x0; x < x1; ++x) {
@@ -304,10 +331,14 @@ void accumulate_runs(const Mask& mask, Box box, PixelLocation from, std::int64_t
         if (x0 >= x1) continue;
         within += static_cast<std::uint64_t>(x1 - x0);
         Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)
+        int first = x1, last = x0;     // the row's runs come left to right
         mask.for_each_run(y, x0, x1, [&](int a, int b) {
             count += static_cast<std::uint64_t>(b - a);
+            first = std::min(first, a);
+            last = b;
             add_run(cells + (a - x0), y, a, b);
         });
+        if (first < last) acc.touch(y, first, last);
     }
     stats.pairs_considered += static_cast<std::uint64_t>(box.area());
     stats.culled_by_radius += static_cast<std::uint64_t>(box.area()) - within;

@@ -1,6 +1,7 @@
 #include "visibility/sweep.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <numeric>
 
 #include "visibility/coverage.hpp"
@@ -17,13 +18,18 @@ VisibilityMask::VisibilityMask(Box box) : box_(box.empty() ? Box{} : box) {
 }
 
 void VisibilityMask::merge_transposed(const VisibilityMask& t) {
+    if (t.set_.empty()) return;
     const std::size_t t_words = t.row_bits_ >> 6, words = row_bits_ >> 6;
     const std::size_t t_rows = static_cast<std::size_t>(t.box_.y1 - t.box_.y0);  // = this width
     const std::size_t rows = static_cast<std::size_t>(box_.y1 - box_.y0);        // = t's width
     std::uint64_t block[64];
-    // Block (bx, by): t's rows 64 bx.. (our columns), t's word by (our rows 64 by..).
-    for (std::size_t bx = 0; bx < words; ++bx) {
-        for (std::size_t by = 0; by < t_words; ++by) {
+    // Block (bx, by): t's rows 64 bx.. (our columns), t's word by (our rows 64 by..);
+    // only the blocks that meet what t holds.
+    const auto word_of = [](int at, int origin) { return static_cast<std::size_t>(at - origin) / 64; };
+    const std::size_t bx0 = word_of(t.set_.y0, t.box_.y0), bx1 = word_of(t.set_.y1 - 1, t.box_.y0) + 1;
+    const std::size_t by0 = word_of(t.set_.x0, t.box_.x0), by1 = word_of(t.set_.x1 - 1, t.box_.x0) + 1;
+    for (std::size_t bx = bx0; bx < bx1; ++bx) {
+        for (std::size_t by = by0; by < by1; ++by) {
             bool any = false;
             for (std::size_t r = 0; r < 64; ++r) {
                 const std::size_t row = bx * 64 + r;
@@ -35,9 +41,18 @@ void VisibilityMask::merge_transposed(const VisibilityMask& t) {
             for (std::size_t c = 0; c < 64 && by * 64 + c < rows; ++c) words_[(by * 64 + c) * words + bx] |= block[c];
         }
     }
+    // t's pixel (y, x) is this one's (x, y).
+    note(t.set_.y0, t.set_.x0, t.set_.y1);
+    note(t.set_.y0, t.set_.x1 - 1, t.set_.y1);
 }
 
 namespace {
+
+// `n` pixels set in the mask, the farthest at squared distance d2.
+void note_set(SweepCounts& counts, std::int64_t d2, std::uint64_t n) {
+    counts.pixels += n;
+    counts.farthest_d2 = std::max(counts.farthest_d2, d2);
+}
 
 // A slope n / d with d > 0. Numerators and denominators stay below a few times the
 // image size, so products of two fit in 64 bits with room to spare.
@@ -423,6 +438,7 @@ private:
         const PixelLocation p{o_.x(light_, i, j), o_.y(light_, i, j)};
         const auto is_solid = [this](int x, int y) { return obstacles_.solid(x, y); };
         if (!course_visible(light_, p, is_solid, &counts_.walk_steps)) return;
+        note_set(counts_, i * i + j * j, 1);
         if (o_.transposed) rows_.set(p.x, p.y);
         else columns_.set(p.y, p.x);
     }
@@ -433,6 +449,7 @@ private:
 
     void emit_run(std::int64_t i, std::int64_t j0, std::int64_t j1) {
         ++counts_.runs;
+        note_set(counts_, i * i + j1 * j1, j1 - j0 + 1);  // 0 <= j0 <= j1
         if (o_.transposed) {
             const int y = o_.y(light_, i, j0);
             const int xa = o_.x(light_, i, j0), xb = o_.x(light_, i, j1);
@@ -573,7 +590,7 @@ enum class Quadrant {
 // tested is grown by one pixel as a margin, as for a whole reach (kernel.cpp).
 // Sets those pixels in `lit` when it returns Quadrant::clear, nothing otherwise.
 Quadrant light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int sx, int sy, Box box,
-                        std::int64_t max_d2, VisibilityMask& lit) {
+                        std::int64_t max_d2, VisibilityMask& lit, SweepCounts& counts) {
     const std::int64_t reach = integer_sqrt(max_d2);
     const auto span = [reach](int at, int s, int lo, int hi) {  // [at, at + s reach] within [lo, hi)
         const std::int64_t far = at + s * reach;
@@ -590,7 +607,10 @@ Quadrant light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int s
     RowsWithin rows(Box{x0, y0, x1, y1}, light, max_d2);
     for (int y = y0; y < y1; ++y) {
         const auto [a, b] = rows.at(y);
+        if (a >= b) continue;
         lit.set_run(y, a, b);
+        const std::int64_t dy = y - light.y, far_dx = std::max(std::abs(a - light.x), std::abs(b - 1 - light.x));
+        note_set(counts, dy * dy + far_dx * far_dx, static_cast<std::uint64_t>(b - a));
     }
     return Quadrant::clear;
 }
@@ -604,13 +624,16 @@ void sweep_octants(const ObstacleMap& obstacles, PixelLocation light, Box box, s
     // Kept by each thread from one sweep to the next (a faint light's eight sweeps
     // are short enough that allocating the lists anew would be a good part of them).
     thread_local SweepLists lists;
-    if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) lit.set(light.x, light.y);
+    if (box.x0 <= light.x && light.x < box.x1 && box.y0 <= light.y && light.y < box.y1) {
+        lit.set(light.x, light.y);
+        note_set(counts, 0, 1);
+    }
     // The light's row belongs to the octants going down (sy = 1), its column to
     // those going right (sx = 1), the diagonals to the x-major ones.
     for (int sy : {1, -1}) {
         for (int sx : {1, -1}) {
             if (coverage == nullptr) {
-                const Quadrant q = light_if_clear(obstacles, light, sx, sy, box, max_d2, lit);
+                const Quadrant q = light_if_clear(obstacles, light, sx, sy, box, max_d2, lit, counts);
                 if (q == Quadrant::clear) ++counts.clear_quadrants;
                 if (q != Quadrant::swept) continue;
             }

@@ -63,6 +63,11 @@ struct SweepCounts {
     std::uint64_t walks = 0;    // course walks for the pixels the sweep cannot decide
     std::uint64_t walk_steps = 0;  // steps taken by those walks
     std::uint64_t clear_quadrants = 0;  // quadrants lit whole without a sweep: no obstacle near
+    // What sweep_visibility's mask holds, for choosing how to add rule 2 to it (not
+    // summed into RenderStats): the pixels it set, counted run by run (a pixel set
+    // twice counts twice), and the largest d^2 among them (-1: none).
+    std::uint64_t pixels = 0;
+    std::int64_t farthest_d2 = -1;
 };
 
 // One bit per pixel of a box, row-major: which pixels a light reaches.
@@ -79,6 +84,7 @@ public:
     void set(int x, int y) {
         const std::size_t bit = bit_index(x, y);
         words_[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+        note(x, y, x + 1);
     }
     // Sets pixels [x0, x1) of row y (inside the box).
     void set_run(int y, int x0, int x1);
@@ -92,12 +98,25 @@ public:
     // transposed box.
     void merge_transposed(const VisibilityMask& transposed);
 
+    // A box holding every pixel set so far (empty when none is): readers skip the
+    // rows and columns outside it, so that reading a mask costs what it holds.
+    Box set_bounds() const { return set_; }
+
 private:
+    void note(int x0, int y, int x1) {
+        if (set_.empty()) {
+            set_ = Box{x0, y, x1, y + 1};
+            return;
+        }
+        set_ = Box{std::min(set_.x0, x0), std::min(set_.y0, y), std::max(set_.x1, x1), std::max(set_.y1, y + 1)};
+    }
+
     std::size_t bit_index(int x, int y) const {
         return static_cast<std::size_t>(y - box_.y0) * row_bits_ + static_cast<std::size_t>(x - box_.x0);
     }
 
     Box box_;
+    Box set_;                   // set_bounds()
     std::size_t row_bits_ = 0;  // bits per row, a multiple of 64
     ZeroedArray<std::uint64_t> words_;  // zeroed_array.hpp: warm blocks reused across lights and threads
 };
@@ -118,6 +137,7 @@ void add_sweep_counts(RenderStats& stats, const SweepCounts& counts);
 
 inline void VisibilityMask::set_run(int y, int x0, int x1) {
     if (x0 >= x1) return;
+    note(x0, y, x1);
     std::uint64_t* row = words_.data() + static_cast<std::size_t>(y - box_.y0) * (row_bits_ >> 6);
     const auto a = static_cast<std::size_t>(x0 - box_.x0), b = static_cast<std::size_t>(x1 - box_.x0);  // [a, b)
     const std::size_t wa = a >> 6, wb = (b - 1) >> 6;
@@ -134,9 +154,9 @@ inline void VisibilityMask::set_run(int y, int x0, int x1) {
 
 template <class Fn>
 void VisibilityMask::for_each_run(int y, int from, int to, Fn&& fn) const {
-    const int lo = std::max(from, box_.x0) - box_.x0;
-    const int hi = std::min(to, box_.x1) - box_.x0;
-    if (lo >= hi || y < box_.y0 || y >= box_.y1) return;
+    const int lo = std::max(from, set_.x0) - box_.x0;
+    const int hi = std::min(to, set_.x1) - box_.x0;
+    if (lo >= hi || y < set_.y0 || y >= set_.y1) return;
     const std::uint64_t* row = words_.data() + static_cast<std::size_t>(y - box_.y0) * (row_bits_ >> 6);
     for_each_set_run(row, lo, hi, [&](int a, int b) { fn(box_.x0 + a, box_.x0 + b); });
 }

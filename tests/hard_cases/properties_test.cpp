@@ -263,5 +263,47 @@ TEST(Pruning, ClearReachesMatchTheReferenceOnRandomScenes) {
     EXPECT_GT(swept, 0u);
 }
 
+TEST(Pruning, WalledInLightsMatchTheReference) {
+    // Bright lights inside square walls (rings of 2 to 20 pixels' radius, some
+    // with gaps) in random scenes: the sweep leaves each light's lit pixels far
+    // inside its reach, so rule 2 is set up only out to the farthest pixel it lit
+    // (kernel.cpp), and a bound short by even one pixel would leave that pixel
+    // black. Every render equals the unpruned one.
+    hard::Rng rng(20261218);
+    std::uint64_t lit = 0, shadowed = 0;
+    for (int trial = 0; trial < 150; ++trial) {
+        const int w = rng.between(30, 70), h = rng.between(30, 70);
+        Image scene = hard::random_scene(rng, w, h, rng.between(0, 3));
+        std::vector<Light> lights;
+        for (int i = 0; i < 2; ++i) {
+            const int x = rng.between(0, w - 1), y = rng.between(0, h - 1), r = rng.between(2, 20);
+            const bool gaps = rng.chance(25);
+            for (int d = -r; d <= r; ++d) {
+                for (const auto [px, py] : {std::pair{x + d, y - r}, std::pair{x + d, y + r}, std::pair{x - r, y + d},
+                                            std::pair{x + r, y + d}}) {
+                    if (px < 0 || py < 0 || px >= w || py >= h || (gaps && rng.chance(3))) continue;
+                    scene.at(px, py) = kBlack;
+                }
+            }
+            const Color c{.r = static_cast<std::uint8_t>(rng.between(0, 255)),
+                          .g = static_cast<std::uint8_t>(rng.between(0, 255)),
+                          .b = static_cast<std::uint8_t>(rng.between(0, 255))};
+            const double strength = rng.chance(50) ? 1e5 : static_cast<double>(rng.between(50, 5000));
+            lights.push_back(hard::light_at(x, y, c, strength));
+        }
+        for (const Light& l : lights) scene.at(l.position.x, l.position.y) = kWhite;
+        for (const Visibility v : {Visibility::course, Visibility::exact}) {
+            RenderStats st;
+            RenderOptions o = mode(v, Shading::course);
+            const Image pruned = render(scene, lights, o, &st);
+            o.prune = false;
+            ASSERT_EQ(pruned, render(scene, lights, o)) << "trial " << trial << ", " << visibility_name(v);
+            lit += st.lit;
+            shadowed += st.shadowed;
+        }
+    }
+    EXPECT_GT(shadowed, 2 * lit) << "the walls keep most of each reach dark";
+}
+
 }  // namespace
 }  // namespace raycaster

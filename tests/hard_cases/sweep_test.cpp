@@ -4,6 +4,8 @@
 // fixed seeds, every pixel of every light's reach.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <string>
 
 #include "hard_support.hpp"
@@ -21,10 +23,32 @@ using detail::SweepModel;
 // Returns the number of mismatches (and reports the first few).
 int compare(const detail::ObstacleMap& map, PixelLocation light, detail::Box targets, std::int64_t max_d2,
             SweepModel model, detail::SweepCounts& counts, const std::string& what) {
+    const detail::SweepCounts before = counts;
     const detail::VisibilityMask mask = detail::sweep_visibility(map, light, targets, max_d2, model, counts);
     const auto solid = [&](int x, int y) { return map.solid(x, y); };
     const detail::Box box = targets.intersect(map.bounds());
     int bad = 0;
+    // What the counts say the mask holds (kernel.cpp sets up rule 2 only that far):
+    // at least its pixels, and exactly its farthest d^2.
+    std::uint64_t set = 0;
+    std::int64_t farthest = -1;
+    for (int y = box.y0; y < box.y1; ++y) {
+        for (int x = box.x0; x < box.x1; ++x) {
+            if (!mask.test(x, y)) continue;
+            ++set;
+            farthest = std::max<std::int64_t>(farthest, std::int64_t{x - light.x} * (x - light.x) +
+                                                            std::int64_t{y - light.y} * (y - light.y));
+        }
+    }
+    if (counts.pixels - before.pixels < set) {
+        if (bad++ < 5) {
+            ADD_FAILURE() << what << ": counted " << counts.pixels - before.pixels << " pixels set, the mask holds "
+                          << set;
+        }
+    }
+    if (std::max(before.farthest_d2, farthest) != counts.farthest_d2) {
+        if (bad++ < 5) ADD_FAILURE() << what << ": farthest d^2 " << counts.farthest_d2 << ", the mask's " << farthest;
+    }
     for (int y = box.y0; y < box.y1; ++y) {
         for (int x = box.x0; x < box.x1; ++x) {
             const std::int64_t dx = x - light.x, dy = y - light.y;

@@ -63,6 +63,41 @@ TEST(FalloffSteps, StepCountIsTheDistinctLevels) {
     EXPECT_EQ(FalloffSteps::Cursor(none).at(0), kBlack);
 }
 
+// Steps built only out to a bound (the farthest pixel a light reaches) search only
+// the levels a channel drops below by then. By hand, at strength 1e5 and d^2 = 1000:
+// exp(-0.01) = 0.99005, and 255 * 0.99005 = 252.46, 128 * 0.99005 = 126.73, so white
+// keeps 252 of its 255 levels (3 searched) and (255, 128, 0) drops 3 + 2.
+TEST(FalloffSteps, ABoundSearchesOnlyTheLevelsDroppedByThen) {
+    EXPECT_EQ(FalloffSteps::levels(kWhite, 1e5, 1000), 3);
+    EXPECT_EQ(FalloffSteps::levels(Color{.r = 255, .g = 128, .b = 0}, 1e5, 1000), 5);
+    EXPECT_EQ(FalloffSteps::levels(kWhite, 1e5, 0), 0);
+    EXPECT_EQ(FalloffSteps::levels(kWhite, 1e5, -1), 0);
+    // At the last lit d^2 white still gives 1; one further every level has dropped.
+    const std::int64_t last = last_lit(kWhite, 1e5, std::int64_t{1} << 40);
+    EXPECT_EQ(FalloffSteps::levels(kWhite, 1e5, last), 254);
+    EXPECT_EQ(FalloffSteps::levels(kWhite, 1e5, last + 1), 255);
+    // White's steps to 1000: 255 (d^2 0 to 251), 254, 253, 252 (to 1000), black beyond.
+    EXPECT_EQ(FalloffSteps(kWhite, 1e5, 1000).size(), 5u);
+    // Within the bound they are the rule, for random colours, strengths and bounds.
+    std::mt19937_64 rng(20261218);
+    std::uniform_int_distribution<int> channel(0, 255);
+    std::uniform_real_distribution<double> log10_strength(0.0, 7.0);
+    for (int trial = 0; trial < 300; ++trial) {
+        const Color color{.r = static_cast<std::uint8_t>(channel(rng)), .g = static_cast<std::uint8_t>(channel(rng)),
+                          .b = static_cast<std::uint8_t>(channel(rng))};
+        const double strength = std::pow(10.0, log10_strength(rng));
+        const std::int64_t reach = last_lit(color, strength, std::int64_t{1} << 24);
+        if (reach < 0) continue;
+        const std::int64_t bound = std::uniform_int_distribution<std::int64_t>(0, reach)(rng);
+        const FalloffSteps steps(color, strength, bound);
+        FalloffSteps::Cursor cursor(steps);
+        for (std::int64_t d2 = 0; d2 <= bound; d2 += 1 + d2 / 64) {
+            ASSERT_EQ(cursor.at(d2), rule(color, strength, d2)) << "strength " << strength << " d2 " << d2;
+        }
+        ASSERT_EQ(cursor.at(bound), rule(color, strength, bound));
+    }
+}
+
 TEST(FalloffSteps, MatchTheRuleWhereLevelsChangeForRandomLights) {
     std::mt19937_64 rng(20261212);
     std::uniform_int_distribution<int> channel(0, 255);
