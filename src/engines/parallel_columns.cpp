@@ -141,46 +141,67 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                 const std::vector<std::size_t> group(left.begin() + static_cast<std::ptrdiff_t>(g),
                                                      left.begin() + static_cast<std::ptrdiff_t>(
                                                                         std::min(left.size(), g + kLightsPerGroup)));
-                // The group's plans, each built by the first thread to need it. A
-                // light whose plan another thread is building is passed over and
-                // come back to (waiting for it would put this thread to sleep, and
-                // waking it costs more than building another plan).
+                // Passes over the group until every light is added: each pass
+                // takes the lights whose plans are free now (building those not
+                // built yet) and lights them over the block; a plan another thread
+                // is building waits for a later pass, so that this thread lights
+                // what it has instead of waiting. Only when none is free does it
+                // wait, for the first.
+                const bool last_group = g + kLightsPerGroup >= left.size();
                 std::vector<const LightSetup*> plans(count, nullptr);
-                visit_passing_over_held(
-                    group, [&](std::size_t i) -> PthreadMutex& { return setups[i].mutex; },
-                    [&](std::size_t i, PthreadMutex::Lock&) {
+                std::vector<std::size_t> pending = group;
+                while (!pending.empty()) {
+                    std::vector<std::size_t> ready, held;
+                    const auto claim = [&](std::size_t i) {
                         if (!setups[i].built) {
                             setups[i].setup = job.kernel.plan(job.lights[i], per_thread[t]);
                             setups[i].built = true;
                         }
                         plans[i] = setups[i].setup.get();
-                    });
-                // Band by band, every light of the group in each; after the last
-                // group each band is shaded at once. Thread t starts at band
-                // t / threads of the way down and wraps around, so that threads on
-                // neighbouring blocks are on different rows: where two blocks meet,
-                // a row's pixels share a cache line, and two threads adding to it at
-                // once pass it back and forth. On large_empty.png (8 lights of 1e5),
-                // two threads gave 1.49-1.52x one thread lighting light by light over
-                // the whole block, 1.61x with every thread's bands top to bottom, and
-                // 1.82x starting apart (timing, 2026-12-17, AMD EPYC, 2 vCPUs).
-                const bool last_group = g + kLightsPerGroup >= left.size();
-                const int bands = (columns.y1 - columns.y0 + band_rows - 1) / band_rows;
-                const int start = static_cast<int>(static_cast<std::size_t>(bands) * t / threads);
-                for (int k = 0; k < bands; ++k) {
-                    const int y0 = columns.y0 + ((start + k) % bands) * band_rows;
-                    const Box band{columns.x0, y0, columns.x1, std::min(columns.y1, y0 + band_rows)};
-                    for (const std::size_t i : group) {
-                        if (!boxes[i].intersect(band).empty()) {
-                            job.kernel.light(job.lights[i], plans[i], band, *buffer, per_thread[t]);
+                        ready.push_back(i);
+                    };
+                    for (const std::size_t i : pending) {
+                        const PthreadMutex::Lock lock(setups[i].mutex, std::try_to_lock);
+                        if (lock.owns()) {
+                            claim(i);
+                        } else {
+                            held.push_back(i);
                         }
                     }
-                    if (last_group) shade_reached(job, *buffer, boxes, band, out);
-                }
-                for (const std::size_t i : group) {
-                    progress.advance();
-                    const PthreadMutex::Lock done(setups[i].mutex);
-                    if (--setups[i].users == 0) setups[i].setup.reset();
+                    if (ready.empty()) {
+                        const PthreadMutex::Lock lock(setups[held.front()].mutex);
+                        claim(held.front());
+                        held.erase(held.begin());
+                    }
+                    // Band by band, every light of the pass in each; after the last
+                    // pass each band is shaded at once. Thread t starts at band
+                    // t / threads of the way down and wraps around, so that threads on
+                    // neighbouring blocks are on different rows: where two blocks meet,
+                    // a row's pixels share a cache line, and two threads adding to it
+                    // at once pass it back and forth. On large_empty.png (8 lights of
+                    // 1e5), two threads gave 1.49-1.52x one thread lighting light by
+                    // light over the whole block, 1.61x with every thread's bands top
+                    // to bottom, and 1.82x starting apart (timing, 2026-12-17, AMD
+                    // EPYC, 2 vCPUs).
+                    const bool shade = last_group && held.empty();
+                    const int bands = (columns.y1 - columns.y0 + band_rows - 1) / band_rows;
+                    const int start = static_cast<int>(static_cast<std::size_t>(bands) * t / threads);
+                    for (int k = 0; k < bands; ++k) {
+                        const int y0 = columns.y0 + ((start + k) % bands) * band_rows;
+                        const Box band{columns.x0, y0, columns.x1, std::min(columns.y1, y0 + band_rows)};
+                        for (const std::size_t i : ready) {
+                            if (!boxes[i].intersect(band).empty()) {
+                                job.kernel.light(job.lights[i], plans[i], band, *buffer, per_thread[t]);
+                            }
+                        }
+                        if (shade) shade_reached(job, *buffer, boxes, band, out);
+                    }
+                    for (const std::size_t i : ready) {
+                        progress.advance();
+                        const PthreadMutex::Lock done(setups[i].mutex);
+                        if (--setups[i].users == 0) setups[i].setup.reset();
+                    }
+                    pending = std::move(held);
                 }
             }
             ++taken[t];
