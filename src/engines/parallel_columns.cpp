@@ -93,6 +93,21 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // columns handed out one at a time to whichever thread asks next, so that a
     // slower core or a costlier region simply takes fewer chunks.
     std::atomic<std::size_t> next_chunk{0};
+    // A block's last pass, once its thread has every plan: its bands are handed out
+    // one at a time, to its own thread and to any thread whose block is done, so
+    // that a block with more lit pixels, or on a slower core, is shared (blocks
+    // only: chunks are shared out already). Its thread waits for the bands others
+    // took before it lets go of the plans.
+    struct LastPass {
+        std::atomic<bool> open{false};
+        std::atomic<int> next{0};  // bands handed out
+        std::atomic<int> done{0};  // bands lit (or given up by an exception)
+        int bands = 0, start = 0;
+        std::vector<std::size_t> lights;
+        std::vector<const LightSetup*> plans;  // by light index
+    };
+    const bool share_bands = chunk == 0 && threads > 1;
+    std::vector<LastPass> last_passes(share_bands ? piece_count : 0);
     std::vector<int> taken(threads, 0);  // pieces lit by each thread, for RenderStats::column_pieces
     // What an exception from thread t says it was doing: the piece it was on.
     std::vector<Range> lighting(threads);
@@ -122,10 +137,35 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             }
             return std::min(piece_count, next_chunk.fetch_add(1));
         };
+        // Band k of piece p's bands, taken from `start`: every light of `lights` in
+        // it, then shaded when `shade`.
+        const auto light_band = [&](std::size_t p, int k, int bands, int start, const std::vector<std::size_t>& lights,
+                                    const std::vector<const LightSetup*>& plans, bool shade) {
+            const Box columns = piece_box(p);
+            const int y0 = columns.y0 + ((start + k) % bands) * band_rows;
+            const Box band{columns.x0, y0, columns.x1, std::min(columns.y1, y0 + band_rows)};
+            for (const std::size_t i : lights) {
+                if (!boxes[i].intersect(band).empty()) {
+                    job.kernel.light(job.lights[i], plans[i], band, *buffers[p], per_thread[t]);
+                }
+            }
+            if (shade) shade_reached(job, *buffers[p], boxes, band, out);
+        };
+        // Lights band k of p's last pass, then every band after it that is left to
+        // hand out.
+        const auto take_bands = [&](std::size_t p, int k) {
+            LastPass& last = last_passes[p];
+            for (; k < last.bands; k = last.next.fetch_add(1, std::memory_order_relaxed)) {
+                struct Counted {  // counted even if lighting it throws, so that no thread waits for ever
+                    std::atomic<int>& done;
+                    ~Counted() { done.fetch_add(1, std::memory_order_release); }
+                } counted{.done = last.done};
+                light_band(p, k, last.bands, last.start, last.lights, last.plans, true);
+            }
+        };
         for (std::size_t p = take(); p < piece_count; p = take()) {
             lighting[t] = piece(p);
             const Box columns = piece_box(p);
-            const auto buffer = std::move(buffers[p]);  // freed once its columns are shaded
             // Every light once, from this thread's offset.
             std::vector<std::size_t> left;
             for (std::size_t k = 0; k < count; ++k) {
@@ -136,7 +176,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     left.push_back(i);
                 }
             }
-            if (left.empty()) shade_reached(job, *buffer, boxes, columns, out);  // nothing reaches it: black
+            if (left.empty()) shade_reached(job, *buffers[p], boxes, columns, out);  // nothing reaches it: black
             for (std::size_t g = 0; g < left.size(); g += kLightsPerGroup) {
                 const std::vector<std::size_t> group(left.begin() + static_cast<std::ptrdiff_t>(g),
                                                      left.begin() + static_cast<std::ptrdiff_t>(
@@ -186,15 +226,16 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     const bool shade = last_group && held.empty();
                     const int bands = (columns.y1 - columns.y0 + band_rows - 1) / band_rows;
                     const int start = static_cast<int>(static_cast<std::size_t>(bands) * t / threads);
-                    for (int k = 0; k < bands; ++k) {
-                        const int y0 = columns.y0 + ((start + k) % bands) * band_rows;
-                        const Box band{columns.x0, y0, columns.x1, std::min(columns.y1, y0 + band_rows)};
-                        for (const std::size_t i : ready) {
-                            if (!boxes[i].intersect(band).empty()) {
-                                job.kernel.light(job.lights[i], plans[i], band, *buffer, per_thread[t]);
-                            }
-                        }
-                        if (shade) shade_reached(job, *buffer, boxes, band, out);
+                    if (shade && share_bands) {
+                        LastPass& last = last_passes[p];
+                        last.bands = bands, last.start = start;
+                        last.lights = ready, last.plans = plans;
+                        last.next.store(1, std::memory_order_relaxed);  // the first band is this thread's
+                        last.open.store(true, std::memory_order_release);
+                        take_bands(p, 0);
+                        spin_until([&] { return last.done.load(std::memory_order_acquire) >= bands; });
+                    } else {
+                        for (int k = 0; k < bands; ++k) light_band(p, k, bands, start, ready, plans, shade);
                     }
                     for (const std::size_t i : ready) {
                         progress.advance();
@@ -204,8 +245,25 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     pending = std::move(held);
                 }
             }
+            buffers[p].reset();  // its columns are shaded, and no other thread lights them now
             ++taken[t];
             progress.advance();
+        }
+        // This thread's block is done: take bands of blocks still in their last
+        // pass, the one with the most left first, while any is left.
+        if (!share_bands) return;
+        for (;;) {
+            std::size_t best = piece_count;
+            int most = 0;
+            for (std::size_t q = 0; q < piece_count; ++q) {
+                LastPass& last = last_passes[q];
+                if (!last.open.load(std::memory_order_acquire)) continue;
+                const int left = last.bands - last.next.load(std::memory_order_relaxed);
+                if (left > most) best = q, most = left;
+            }
+            if (best == piece_count) return;
+            lighting[t] = piece(best);
+            take_bands(best, last_passes[best].next.fetch_add(1, std::memory_order_relaxed));
         }
     }, share);
     for (const RenderStats& s : per_thread) add_counts(stats, s);

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -16,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "engines/engines.hpp"
@@ -328,6 +331,81 @@ TEST(Scheduling, LightEngineExceptionNamesTheThreadAndItsLights) {
     // 3 lights on 3 threads: one each.
     EXPECT_EQ(message_of(Engine::lights, 3, 0, 3, 0, -1),
               "light engine, thread 0 of 3 (light 0): kernel failed on light 0");
+}
+
+// ---- The column engine shares out the bands of a block that is behind -----------
+
+// Lights every region at once, except the left block's bands (x0 == 0), which take
+// 30 ms each; logs which thread lit each band of the left block.
+class SlowLeftKernel final : public detail::Kernel {
+public:
+    static constexpr int kRows = 256;  // 4 bands of 64 rows in each block of 16 columns
+    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override {
+        return std::make_unique<CountBuffer>(box);
+    }
+    Box reach(const PreparedLight&) const override { return {0, 0, 32, kRows}; }
+    std::unique_ptr<const LightSetup> plan(const PreparedLight&, RenderStats&) const override {
+        return std::make_unique<LightSetup>();
+    }
+    void light(const PreparedLight&, Box, LightBuffer&, RenderStats&) const override {
+        ADD_FAILURE() << "the column engine passes a plan";
+    }
+    void light(const PreparedLight&, const LightSetup*, Box region, LightBuffer& buf, RenderStats&) const override {
+        auto& counts = static_cast<CountBuffer&>(buf);
+        for (int y = region.y0; y < region.y1; ++y) {
+            for (int x = region.x0; x < region.x1; ++x) ++counts.at(x, y);
+        }
+        if (region.x0 != 0) return;
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        const std::lock_guard<std::mutex> lock(mutex_);
+        left_bands_.emplace(region.y0, std::this_thread::get_id());
+    }
+    void shade(const LightBuffer& buf, Box region, Image& out) const override {
+        const auto& counts = static_cast<const CountBuffer&>(buf);
+        for (int y = region.y0; y < region.y1; ++y) {
+            for (int x = region.x0; x < region.x1; ++x) {
+                out.at(x, y) = Color{static_cast<std::uint8_t>(counts.at(x, y)), 0, 0};
+            }
+        }
+    }
+    // Band (by its first row) -> the thread that lit it.
+    std::multimap<int, std::thread::id> left_bands() const {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        return left_bands_;
+    }
+
+private:
+    mutable std::mutex mutex_;
+    mutable std::multimap<int, std::thread::id> left_bands_;
+};
+
+TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
+    // 32 x 256 on 2 threads: blocks of columns 0-15 and 16-31, each 4 bands of 64
+    // rows (16,384 / 16 = 1,024, clamped to 64). The right block is done at once;
+    // its thread then takes bands of the left block's last pass, so the left
+    // block's 4 bands are lit by both threads, each band once, and every pixel is
+    // lit and shaded once.
+    const std::vector<PreparedLight> lights(1);
+    const SlowLeftKernel kernel;
+    const detail::RenderJob job{.kernel = kernel,
+                                .image = {0, 0, 32, SlowLeftKernel::kRows},
+                                .lights = lights,
+                                .max_threads = 2,
+                                .column_chunk = 0};
+    RenderStats stats;
+    const Image out = detail::run_parallel_columns(job, stats);
+    const auto bands = kernel.left_bands();
+    ASSERT_EQ(bands.size(), 4u);
+    std::vector<std::thread::id> by;
+    for (int y0 = 0; y0 < SlowLeftKernel::kRows; y0 += 64) {
+        ASSERT_EQ(bands.count(y0), 1u) << "band at row " << y0;
+        by.push_back(bands.find(y0)->second);
+    }
+    std::sort(by.begin(), by.end());
+    EXPECT_NE(by.front(), by.back()) << "the left block's bands were all lit by one thread";
+    for (int y = 0; y < SlowLeftKernel::kRows; ++y) {
+        for (int x = 0; x < 32; ++x) ASSERT_EQ(out.at(x, y), (Color{1, 0, 0})) << x << ", " << y;
+    }
 }
 
 TEST(Scheduling, ColumnsEngineExceptionNamesTheThreadAndItsColumns) {
