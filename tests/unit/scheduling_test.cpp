@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -336,16 +337,23 @@ TEST(Scheduling, LightEngineExceptionNamesTheThreadAndItsLights) {
 // ---- The column engine shares out the bands of a block that is behind -----------
 
 // Lights every region at once, except the left block's bands (x0 == 0), which take
-// 30 ms each; logs which thread lit each band of the left block.
+// 30 ms each on the thread that made the kernel (the caller, whose share is the left
+// block) and 100 ms on any other; logs which thread lit each band of the left
+// block, and whether its plan was still alive when the band was done.
 class SlowLeftKernel final : public detail::Kernel {
 public:
     static constexpr int kRows = 256;  // 4 bands of 64 rows in each block of 16 columns
+    struct Plan final : LightSetup {
+        explicit Plan(std::atomic<bool>& r) : released(r) {}
+        ~Plan() override { released = true; }
+        std::atomic<bool>& released;
+    };
     std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override {
         return std::make_unique<CountBuffer>(box);
     }
     Box reach(const PreparedLight&) const override { return {0, 0, 32, kRows}; }
     std::unique_ptr<const LightSetup> plan(const PreparedLight&, RenderStats&) const override {
-        return std::make_unique<LightSetup>();
+        return std::make_unique<Plan>(released_);
     }
     void light(const PreparedLight&, Box, LightBuffer&, RenderStats&) const override {
         ADD_FAILURE() << "the column engine passes a plan";
@@ -356,9 +364,11 @@ public:
             for (int x = region.x0; x < region.x1; ++x) ++counts.at(x, y);
         }
         if (region.x0 != 0) return;
-        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        const bool mine = std::this_thread::get_id() == maker_;
+        std::this_thread::sleep_for(std::chrono::milliseconds(mine ? 30 : 100));
         const std::lock_guard<std::mutex> lock(mutex_);
         left_bands_.emplace(region.y0, std::this_thread::get_id());
+        if (released_) released_while_lit_ = true;
     }
     void shade(const LightBuffer& buf, Box region, Image& out) const override {
         const auto& counts = static_cast<const CountBuffer&>(buf);
@@ -373,10 +383,18 @@ public:
         const std::lock_guard<std::mutex> lock(mutex_);
         return left_bands_;
     }
+    bool released() const { return released_; }
+    bool released_while_lit() const {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        return released_while_lit_;
+    }
 
 private:
+    std::thread::id maker_ = std::this_thread::get_id();
     mutable std::mutex mutex_;
     mutable std::multimap<int, std::thread::id> left_bands_;
+    mutable std::atomic<bool> released_{false};
+    mutable bool released_while_lit_ = false;
 };
 
 TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
@@ -384,7 +402,9 @@ TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
     // rows (16,384 / 16 = 1,024, clamped to 64). The right block is done at once;
     // its thread then takes bands of the left block's last pass, so the left
     // block's 4 bands are lit by both threads, each band once, and every pixel is
-    // lit and shaded once.
+    // lit and shaded once. The other thread's band takes 100 ms against 30 for each
+    // of the caller's: the caller runs out of bands first, and must keep the plan
+    // until that band is done.
     const std::vector<PreparedLight> lights(1);
     const SlowLeftKernel kernel;
     const detail::RenderJob job{.kernel = kernel,
@@ -403,6 +423,8 @@ TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
     }
     std::sort(by.begin(), by.end());
     EXPECT_NE(by.front(), by.back()) << "the left block's bands were all lit by one thread";
+    EXPECT_TRUE(kernel.released()) << "the plan is released at the end";
+    EXPECT_FALSE(kernel.released_while_lit()) << "the plan was released while another thread lit a band with it";
     for (int y = 0; y < SlowLeftKernel::kRows; ++y) {
         for (int x = 0; x < 32; ++x) ASSERT_EQ(out.at(x, y), (Color{1, 0, 0})) << x << ", " << y;
     }
