@@ -28,10 +28,10 @@ namespace {
 // many lights there are.
 constexpr std::size_t kLightsPerGroup = 8;
 // The group's lights are added a band of rows at a time, each band about this many
-// pixels (and 8 to 64 rows), so that threads on neighbouring blocks can keep to
+// pixels (and 8 to 256 rows), so that threads on neighbouring blocks can keep to
 // different rows (see below).
 constexpr int kBandPixels = 16384;
-constexpr int kMinBandRows = 8, kMaxBandRows = 64;
+constexpr int kMinBandRows = 8, kMaxBandRows = 256;
 
 }  // namespace
 

@@ -342,7 +342,8 @@ TEST(Scheduling, LightEngineExceptionNamesTheThreadAndItsLights) {
 // block, and whether its plan was still alive when the band was done.
 class SlowLeftKernel final : public detail::Kernel {
 public:
-    static constexpr int kRows = 256;  // 4 bands of 64 rows in each block of 16 columns
+    // Two blocks of 128 columns, each 4 bands of 128 rows (16,384 / 128 = 128).
+    static constexpr int kColumns = 256, kRows = 512, kBandRows = 128;
     struct Plan final : LightSetup {
         explicit Plan(std::atomic<bool>& r) : released(r) {}
         ~Plan() override { released = true; }
@@ -351,7 +352,7 @@ public:
     std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override {
         return std::make_unique<CountBuffer>(box);
     }
-    Box reach(const PreparedLight&) const override { return {0, 0, 32, kRows}; }
+    Box reach(const PreparedLight&) const override { return {0, 0, kColumns, kRows}; }
     std::unique_ptr<const LightSetup> plan(const PreparedLight&, RenderStats&) const override {
         return std::make_unique<Plan>(released_);
     }
@@ -398,17 +399,16 @@ private:
 };
 
 TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
-    // 32 x 256 on 2 threads: blocks of columns 0-15 and 16-31, each 4 bands of 64
-    // rows (16,384 / 16 = 1,024, clamped to 64). The right block is done at once;
-    // its thread then takes bands of the left block's last pass, so the left
-    // block's 4 bands are lit by both threads, each band once, and every pixel is
-    // lit and shaded once. The other thread's band takes 100 ms against 30 for each
+    // 256 x 512 on 2 threads: blocks of columns 0-127 and 128-255, each 4 bands of
+    // 128 rows. The right block is done at once; its thread then takes bands of the
+    // left block's last pass, so the left block's 4 bands are lit by both threads,
+    // each band once, and every pixel is lit and shaded once. The other thread's band takes 100 ms against 30 for each
     // of the caller's: the caller runs out of bands first, and must keep the plan
     // until that band is done.
     const std::vector<PreparedLight> lights(1);
     const SlowLeftKernel kernel;
     const detail::RenderJob job{.kernel = kernel,
-                                .image = {0, 0, 32, SlowLeftKernel::kRows},
+                                .image = {0, 0, SlowLeftKernel::kColumns, SlowLeftKernel::kRows},
                                 .lights = lights,
                                 .max_threads = 2,
                                 .column_chunk = 0};
@@ -417,7 +417,7 @@ TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
     const auto bands = kernel.left_bands();
     ASSERT_EQ(bands.size(), 4u);
     std::vector<std::thread::id> by;
-    for (int y0 = 0; y0 < SlowLeftKernel::kRows; y0 += 64) {
+    for (int y0 = 0; y0 < SlowLeftKernel::kRows; y0 += SlowLeftKernel::kBandRows) {
         ASSERT_EQ(bands.count(y0), 1u) << "band at row " << y0;
         by.push_back(bands.find(y0)->second);
     }
@@ -426,7 +426,7 @@ TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
     EXPECT_TRUE(kernel.released()) << "the plan is released at the end";
     EXPECT_FALSE(kernel.released_while_lit()) << "the plan was released while another thread lit a band with it";
     for (int y = 0; y < SlowLeftKernel::kRows; ++y) {
-        for (int x = 0; x < 32; ++x) ASSERT_EQ(out.at(x, y), (Color{1, 0, 0})) << x << ", " << y;
+        for (int x = 0; x < SlowLeftKernel::kColumns; ++x) ASSERT_EQ(out.at(x, y), (Color{1, 0, 0})) << x << ", " << y;
     }
 }
 
