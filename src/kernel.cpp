@@ -566,15 +566,12 @@ void LightKernel::light_cells(const PreparedLight& prepared, const LightSetup& s
             add_runs(plan.coverage->full, plan, light, box, acc, stats);
             std::uint64_t partial = 0;
             const PixelLocation from = light.position;
-            for (int y = box.y0; y < box.y1; ++y) {
-                const std::int64_t dy = y - from.y;
-                plan.coverage->for_each_partial(y, box.x0, box.x1, [&](int x, double f) {
-                    ++partial;
-                    const std::int64_t dx = x - from.x;
-                    acc.touch(y, x, x + 1);
-                    add_light(acc.at(x, y), light.color, falloff_at(light, dx * dx + dy * dy) * f);
-                });
-            }
+            plan.coverage->for_each_partial(box, [&](int x, int y, double f) {
+                ++partial;
+                const std::int64_t dx = x - from.x, dy = y - from.y;
+                acc.touch(y, x, x + 1);
+                add_light(acc.at(x, y), light.color, falloff_at(light, dx * dx + dy * dy) * f);
+            });
             // add_runs counted the partial pixels (within reach, not wholly lit) as shadowed.
             stats.coverage_full += stats.lit;
             stats.lit += partial;

@@ -46,6 +46,7 @@
 // bound is the implementation.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -72,10 +73,11 @@ struct CoverageMap {
     std::vector<PartialPixel> partial;  // open pixels only, each once, grouped by row (box.y0 first)
     std::vector<std::uint32_t> row_start;  // partial[row_start[y - y0] .. row_start[y - y0 + 1]) is row y
 
-    // Calls fn(x, f) for the partial pixels of row y with x0 <= x < x1 (in a fixed
-    // order, not necessarily by x).
+    // Calls fn(x, y, f) for the partial pixels inside `region`, row by row (within
+    // a row in a fixed order, not necessarily by x). Only the rows' own pixels are
+    // visited: a region of many rows with few partial pixels costs what they cost.
     template <class Fn>
-    void for_each_partial(int y, int x0, int x1, Fn&& fn) const;
+    void for_each_partial(Box region, Fn&& fn) const;
 };
 
 // The coverage of the pixels of `targets` (clipped to the image) within squared
@@ -86,13 +88,15 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
                            SweepCounts& counts);
 
 template <class Fn>
-void CoverageMap::for_each_partial(int y, int x0, int x1, Fn&& fn) const {
+void CoverageMap::for_each_partial(Box region, Fn&& fn) const {
     const Box box = full.box();
-    if (y < box.y0 || y >= box.y1 || row_start.empty()) return;
-    const std::size_t row = static_cast<std::size_t>(y - box.y0);
-    for (std::uint32_t k = row_start[row]; k < row_start[row + 1]; ++k) {
+    const int y0 = std::max(region.y0, box.y0), y1 = std::min(region.y1, box.y1);
+    if (y0 >= y1 || row_start.empty()) return;
+    // The rows' pixels lie together, in row order.
+    const std::uint32_t end = row_start[static_cast<std::size_t>(y1 - box.y0)];
+    for (std::uint32_t k = row_start[static_cast<std::size_t>(y0 - box.y0)]; k < end; ++k) {
         const PartialPixel& p = partial[k];
-        if (p.x >= x0 && p.x < x1) fn(p.x, p.f);
+        if (p.x >= region.x0 && p.x < region.x1) fn(p.x, p.y, p.f);
     }
 }
 

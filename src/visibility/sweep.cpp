@@ -143,9 +143,14 @@ struct CoverageSink {
         std::uint8_t whole = 0;  // of which wholly lit (f = 1/2 each)
     };
     explicit CoverageSink(std::size_t reach) : stride(reach + 1), halves(8 * stride) {}
-    Half& half(int line, std::int64_t i) { return halves[static_cast<std::size_t>(line) * stride + static_cast<std::size_t>(i)]; }
+    Half& half(int line, std::int64_t i) {
+        const auto at = static_cast<std::size_t>(i);
+        last[line] = std::max(last[line], at);
+        return halves[static_cast<std::size_t>(line) * stride + at];
+    }
     std::size_t stride;                  // i = 0 .. reach on each line
     std::vector<Half> halves;            // line-major
+    std::size_t last[8] = {};            // the farthest i given on each line (the rest are empty)
     std::vector<PartialPixel> interior;  // partial pixels inside an octant
 };
 
@@ -671,7 +676,7 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
     // A pixel where two octants meet is wholly lit when both halves are.
     static constexpr int kStep[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
     for (int line = 0; line < 8; ++line) {
-        for (std::size_t i = 1; i < sink.stride; ++i) {
+        for (std::size_t i = 1; i <= sink.last[line]; ++i) {
             const CoverageSink::Half& h = sink.half(line, static_cast<std::int64_t>(i));
             if (h.parts == 0) continue;
             const int x = light.x + kStep[line][0] * static_cast<int>(i);

@@ -182,7 +182,9 @@ std::vector<double> coverage_of(const detail::ObstacleMap& map, PixelLocation li
         for (int x = 0; x < w; ++x) {
             if (cov.full.test(x, y)) f[static_cast<std::size_t>(y * w + x)] = 1.0;
         }
-        cov.for_each_partial(y, 0, w, [&](int x, double v) {
+        // Row by row, so that each row's pixels are seen to be that row's.
+        cov.for_each_partial(detail::Box{.x0 = 0, .y0 = y, .x1 = w, .y1 = y + 1}, [&](int x, int py, double v) {
+            EXPECT_EQ(py, y);
             EXPECT_FALSE(cov.full.test(x, y)) << "pixel (" << x << ", " << y << ") both full and partial";
             EXPECT_GT(v, 0.0);
             EXPECT_LT(v, 1.0);
