@@ -235,6 +235,16 @@ TEST(Structure, AReachWithNoObstacleNearIsLitWholeWithoutASweep) {
     }
 }
 
+// Renders `lights` under course shading and visibility `v`, pruned into `st` and
+// unpruned, and asserts the two images equal.
+void pruned_equals_unpruned(const Image& scene, const std::vector<Light>& lights, Visibility v, int trial,
+                            RenderStats& st) {
+    RenderOptions o = mode(v, Shading::course);
+    const Image pruned = render(scene, lights, o, &st);
+    o.prune = false;
+    ASSERT_EQ(pruned, render(scene, lights, o)) << "trial " << trial << ", " << visibility_name(v);
+}
+
 TEST(Pruning, ClearReachesMatchTheReferenceOnRandomScenes) {
     // Sparse obstacles and faint lights, so that many reaches are clear and many
     // are not: every render equals the unpruned one, and both kinds occur (5000
@@ -251,10 +261,8 @@ TEST(Pruning, ClearReachesMatchTheReferenceOnRandomScenes) {
         }
         for (const Visibility v : {Visibility::course, Visibility::exact}) {
             RenderStats st;
-            RenderOptions o = mode(v, Shading::course);
-            const Image pruned = render(scene, lights, o, &st);
-            o.prune = false;
-            ASSERT_EQ(pruned, render(scene, lights, o)) << "trial " << trial << ", " << visibility_name(v);
+            pruned_equals_unpruned(scene, lights, v, trial, st);
+            if (HasFatalFailure()) return;
             clear += st.clear_boxes;
             swept += st.sweep_steps;
         }
@@ -294,10 +302,8 @@ TEST(Pruning, WalledInLightsMatchTheReference) {
         for (const Light& l : lights) scene.at(l.position.x, l.position.y) = kWhite;
         for (const Visibility v : {Visibility::course, Visibility::exact}) {
             RenderStats st;
-            RenderOptions o = mode(v, Shading::course);
-            const Image pruned = render(scene, lights, o, &st);
-            o.prune = false;
-            ASSERT_EQ(pruned, render(scene, lights, o)) << "trial " << trial << ", " << visibility_name(v);
+            pruned_equals_unpruned(scene, lights, v, trial, st);
+            if (HasFatalFailure()) return;
             lit += st.lit;
             shadowed += st.shadowed;
         }
