@@ -1,7 +1,9 @@
 // Column-parallel: each thread takes a contiguous block of columns (or, with
 // column_chunk > 0, chunks of that many columns, one at a time, as it finishes the
-// last), lights it from every light into that piece's buffer and shades it.
-// Threads write only their own columns of the output image, so no lock is needed.
+// last), lights it from every light into that piece's buffer and shades it, a
+// band of rows at a time. A band is lit by one thread: the piece's own, or, in a
+// block's last pass, whichever thread claimed it (a thread whose block is done
+// helps one that is behind), so no lock guards the pixels.
 // A piece's buffer is the kernel's (Kernel::make_buffer): under course shading
 // the piece's own columns of the output image, so two threads share at most the
 // cache line where two pieces meet in each row; under precise shading a buffer of
