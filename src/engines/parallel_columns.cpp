@@ -145,7 +145,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                                     const std::vector<const LightSetup*>& plans, bool shade) {
             const Box columns = piece_box(p);
             const int y0 = columns.y0 + ((start + k) % bands) * band_rows;
-            const Box band{columns.x0, y0, columns.x1, std::min(columns.y1, y0 + band_rows)};
+            const Box band{.x0 = columns.x0, .y0 = y0, .x1 = columns.x1, .y1 = std::min(columns.y1, y0 + band_rows)};
             for (const std::size_t i : lights) {
                 if (!boxes[i].intersect(band).empty()) {
                     job.kernel.light(job.lights[i], plans[i], band, *buffers[p], per_thread[t]);

@@ -42,8 +42,7 @@ void VisibilityMask::merge_transposed(const VisibilityMask& t) {
         }
     }
     // t's pixel (y, x) is this one's (x, y).
-    note(t.set_.y0, t.set_.x0, t.set_.y1);
-    note(t.set_.y0, t.set_.x1 - 1, t.set_.y1);
+    set_ = set_.unite(Box{.x0 = t.set_.y0, .y0 = t.set_.x0, .x1 = t.set_.y1, .y1 = t.set_.x1});
 }
 
 namespace {
@@ -143,11 +142,13 @@ struct CoverageSink {
         std::uint8_t whole = 0;  // of which wholly lit (f = 1/2 each)
     };
     explicit CoverageSink(std::size_t reach) : stride(reach + 1), halves(8 * stride) {}
-    Half& half(int line, std::int64_t i) {
+    // Line `line`'s pixel i, to give a half to.
+    Half& give(int line, std::int64_t i) {
         const auto at = static_cast<std::size_t>(i);
         last[line] = std::max(last[line], at);
         return halves[static_cast<std::size_t>(line) * stride + at];
     }
+    const Half& half(int line, std::size_t i) const { return halves[static_cast<std::size_t>(line) * stride + i]; }
     std::size_t stride;                  // i = 0 .. reach on each line
     std::vector<Half> halves;            // line-major
     std::size_t last[8] = {};            // the farthest i given on each line (the rest are empty)
@@ -374,7 +375,7 @@ private:
         // Lines 0-3: the axes +x, -x, +y, -y; 4-7: the diagonals of the quadrants.
         const int line = j == 0 ? (o_.transposed ? 2 + (o_.sy < 0) : (o_.sx < 0))
                                 : 4 + (o_.sx < 0) + 2 * (o_.sy < 0);
-        CoverageSink::Half& h = cov_->half(line, i);
+        CoverageSink::Half& h = cov_->give(line, i);
         h.f += f;  // two terms at most: the same sum in either order
         ++h.parts;
         h.whole = static_cast<std::uint8_t>(h.whole + (whole ? 1 : 0));
@@ -677,7 +678,7 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
     static constexpr int kStep[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
     for (int line = 0; line < 8; ++line) {
         for (std::size_t i = 1; i <= sink.last[line]; ++i) {
-            const CoverageSink::Half& h = sink.half(line, static_cast<std::int64_t>(i));
+            const CoverageSink::Half& h = sink.half(line, i);
             if (h.parts == 0) continue;
             const int x = light.x + kStep[line][0] * static_cast<int>(i);
             const int y = light.y + kStep[line][1] * static_cast<int>(i);

@@ -103,13 +103,7 @@ public:
     Box set_bounds() const { return set_; }
 
 private:
-    void note(int x0, int y, int x1) {
-        if (set_.empty()) {
-            set_ = Box{x0, y, x1, y + 1};
-            return;
-        }
-        set_ = Box{std::min(set_.x0, x0), std::min(set_.y0, y), std::max(set_.x1, x1), std::max(set_.y1, y + 1)};
-    }
+    void note(int x0, int y, int x1) { set_ = set_.unite(Box{.x0 = x0, .y0 = y, .x1 = x1, .y1 = y + 1}); }
 
     std::size_t bit_index(int x, int y) const {
         return static_cast<std::size_t>(y - box_.y0) * row_bits_ + static_cast<std::size_t>(x - box_.x0);

@@ -352,7 +352,7 @@ public:
     std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override {
         return std::make_unique<CountBuffer>(box);
     }
-    Box reach(const PreparedLight&) const override { return {0, 0, kColumns, kRows}; }
+    Box reach(const PreparedLight&) const override { return {.x0 = 0, .y0 = 0, .x1 = kColumns, .y1 = kRows}; }
     std::unique_ptr<const LightSetup> plan(const PreparedLight&, RenderStats&) const override {
         return std::make_unique<Plan>(released_);
     }
@@ -408,7 +408,8 @@ TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
     const std::vector<PreparedLight> lights(1);
     const SlowLeftKernel kernel;
     const detail::RenderJob job{.kernel = kernel,
-                                .image = {0, 0, SlowLeftKernel::kColumns, SlowLeftKernel::kRows},
+                                .image = {.x0 = 0, .y0 = 0, .x1 = SlowLeftKernel::kColumns,
+                                          .y1 = SlowLeftKernel::kRows},
                                 .lights = lights,
                                 .max_threads = 2,
                                 .column_chunk = 0};
