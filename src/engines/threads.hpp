@@ -119,30 +119,42 @@ inline void cpu_relax() {
 #endif
 }
 
-// Spins until ready() or for `limit`, letting other threads run now and then (a
-// spinner must not keep a core from a thread that has work); returns ready().
-// Without a limit it spins until ready(), however long: for waits of microseconds
-// on other running threads (the obstacle map's bands), where sleeping and being
-// woken would cost more.
+// A spinner lets other threads run (sched_yield) only once it has spun this long:
+// most waits are shorter, and a yield costs them dearly on a VM. Measured here
+// (AMD EPYC, 2 vCPUs, 2026-12-17), a sched_yield is a 1.3 us system call, and
+// with a yield every 256 polls a pooled worker saw its next call 7 us late, every
+// call (a call of two threads that do nothing took 14 us; 1.1-1.8 us without
+// the yields).
+inline constexpr std::chrono::microseconds kSpinBeforeYield{50};
+
+// Spins until ready() or for `limit`; returns ready(). After kSpinBeforeYield it
+// lets other threads run now and then (a spinner must not keep a core from a
+// thread that has work). Without a limit it spins until ready(), however long:
+// for waits of microseconds on other running threads (the obstacle map's
+// bands), where sleeping and being woken would cost more.
 template <class Ready>
 bool spin_until(Ready&& ready, std::chrono::microseconds limit) {
     using clock = std::chrono::steady_clock;
-    const auto until = clock::now() + limit;
+    const auto start = clock::now();
     for (unsigned n = 1;; ++n) {
         if (ready()) return true;
         cpu_relax();
         if (n % 64 == 0) {
-            if (clock::now() >= until) return ready();
-            if (n % 256 == 0) sched_yield();
+            const auto spun = clock::now() - start;
+            if (spun >= limit) return ready();
+            if (n % 256 == 0 && spun >= kSpinBeforeYield) sched_yield();
         }
     }
 }
 
 template <class Ready>
 void spin_until(Ready&& ready) {
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    bool yielding = false;
     for (unsigned n = 1; !ready(); ++n) {
         cpu_relax();
-        if (n % 256 == 0) sched_yield();
+        if (n % 256 == 0 && (yielding || (yielding = clock::now() - start >= kSpinBeforeYield))) sched_yield();
     }
 }
 
