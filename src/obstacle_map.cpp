@@ -187,7 +187,7 @@ void ObstacleMap::build_columns(std::size_t by) {
         if (!any) continue;
         transpose64(block);  // block[c] bit r: the same cell
         for (std::size_t c = 0; c < 64 && bx * 64 + c < width; ++c) {
-            column_bits_[(bx * 64 + c) * column_words_ + by] = block[c];
+            column_bits_[by * width + bx * 64 + c] = block[c];
         }
     }
 }

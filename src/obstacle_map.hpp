@@ -62,7 +62,7 @@ public:
     template <class Fn>
     void for_each_solid_in_row(int y, int x0, int x1, Fn&& fn) const {
         if (y < 0 || y >= height_) return;
-        scan(row_bits_, row_words_, y, std::max(x0, 0), std::min(x1, width_ - 1), fn);
+        scan(row_bits(y), 1, std::max(x0, 0), std::min(x1, width_ - 1), fn);
     }
     // Calls fn(a, b) for each run [a, b) of solid cells of row y within [x0, x1),
     // left to right (0 <= y < height, 0 <= x0, x1 <= width).
@@ -74,7 +74,8 @@ public:
     template <class Fn>
     void for_each_solid_in_column(int x, int y0, int y1, Fn&& fn) const {
         if (x < 0 || x >= width_) return;
-        scan(column_bits_, column_words_, x, std::max(y0, 0), std::min(y1, height_ - 1), fn);
+        scan(column_bits_.data() + x, static_cast<std::size_t>(width_), std::max(y0, 0), std::min(y1, height_ - 1),
+             fn);
     }
 
     // Whether the bits are found sixteen pixels at a time (SSSE3, where the CPU has
@@ -91,14 +92,14 @@ private:
         return table_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_ + 1) +
                       static_cast<std::size_t>(x)];
     }
-    // The set bits a..b (inclusive) of line `line` of a bit table, in order.
+    // The set bits a..b (inclusive) of a line of bits whose word k is w[k * stride],
+    // in order.
     template <class Fn>
-    static void scan(const ZeroedArray<std::uint64_t>& bits, std::size_t words, int line, int a, int b, Fn& fn) {
+    static void scan(const std::uint64_t* w, std::size_t stride, int a, int b, Fn& fn) {
         if (a > b) return;
-        const std::uint64_t* w = bits.data() + static_cast<std::size_t>(line) * words;
         std::size_t k = static_cast<std::size_t>(a) >> 6;
         const std::size_t last = static_cast<std::size_t>(b) >> 6;
-        std::uint64_t word = w[k] & (~std::uint64_t{0} << (a & 63));
+        std::uint64_t word = w[k * stride] & (~std::uint64_t{0} << (a & 63));
         for (;;) {
             if (k == last) word &= ~std::uint64_t{0} >> (63 - (b & 63));
             while (word != 0) {
@@ -106,7 +107,7 @@ private:
                 word &= word - 1;
             }
             if (k == last) return;
-            word = w[++k];
+            word = w[++k * stride];
         }
     }
 
@@ -124,8 +125,11 @@ private:
     std::atomic<bool> any_{false};  // some cell is solid
     // Zeroed storage (zeroed_array.hpp): with active boxes only their pages are written.
     std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
-    ZeroedArray<std::uint64_t> row_bits_;     // bit x of row y: (x, y) is solid
-    ZeroedArray<std::uint64_t> column_bits_;  // bit y of column x: (x, y) is solid
+    ZeroedArray<std::uint64_t> row_bits_;  // bit x & 63 of word y * row_words + x / 64: (x, y) is solid
+    // Bit y & 63 of word (y / 64) * width + x: (x, y) is solid. Band-major (a
+    // band's words for every column together, a column's at a stride of width), so
+    // that threads building different bands of rows write to different cache lines.
+    ZeroedArray<std::uint64_t> column_bits_;
     ZeroedArray<std::uint32_t> table_;  // (width + 1) x (height + 1) prefix sums
 };
 
