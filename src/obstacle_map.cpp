@@ -8,7 +8,7 @@
 #include <vector>
 
 #if defined(__x86_64__) || defined(__i386__)
-#include <tmmintrin.h>  // SSSE3, used where the CPU has it (mark_solid)
+#include <immintrin.h>  // SSSE3 and AVX-512BW with BMI2, each used where the CPU has it (mark_solid)
 #endif
 
 #include "bits.hpp"
@@ -111,9 +111,48 @@ __attribute__((target("ssse3"))) std::uint32_t solid16(const Color* px) {
     return static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(sum, bound), sum)));
 }
 
+// The 64 bytes of p + at..at + 63 whose sum with the next two is at most `bound`,
+// as a mask (bit i: byte at + i).
+__attribute__((target("avx512bw"))) std::uint64_t triple_sums_within(const std::uint8_t* p, int at, __m512i bound) {
+    const __m512i sum = _mm512_adds_epu8(_mm512_adds_epu8(_mm512_loadu_si512(p + at), _mm512_loadu_si512(p + at + 1)),
+                                         _mm512_loadu_si512(p + at + 2));
+    return _mm512_cmple_epu8_mask(sum, bound);
+}
+
+// Every third bit from bit `first` on.
+constexpr std::uint64_t every_third_bit(int first) {
+    std::uint64_t m = 0;
+    for (int i = first; i < 64; i += 3) m |= std::uint64_t{1} << i;
+    return m;
+}
+
+// The solid bits of the 64 pixels at px (192 bytes), bit k for pixel k, reading
+// two bytes past them (the caller's to provide). Summed with saturation at every
+// byte offset i, bytes i, i + 1 and i + 2 are pixel k's r + g + b where i = 3k:
+// the mask of sums within the bound, taken 64 offsets at a time, holds pixel k's
+// bit at offset 3k, and BMI2's pext gathers every third one: offsets 0, 3, .., 63
+// (pixels 0-21), then 66, .., 126 (22-42) and 129, .., 189 (43-63).
+__attribute__((target("avx512bw,bmi2"))) std::uint64_t solid64(const Color* px) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(px);
+    const __m512i bound = _mm512_set1_epi8(static_cast<char>(largest_solid_sum()));
+    return _pext_u64(triple_sums_within(p, 0, bound), every_third_bit(0)) |
+           _pext_u64(triple_sums_within(p, 64, bound), every_third_bit(2)) << 22 |
+           _pext_u64(triple_sums_within(p, 128, bound), every_third_bit(1)) << 43;
+}
+
 #endif
 
 }  // namespace
+
+bool ObstacleMap::wide_vectorised() {
+#if defined(__x86_64__) || defined(__i386__)
+    static const bool yes =
+        largest_solid_sum() >= 0 && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("bmi2");
+    return yes;
+#else
+    return false;
+#endif
+}
 
 bool ObstacleMap::vectorised() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -127,7 +166,7 @@ bool ObstacleMap::vectorised() {
 bool ObstacleMap::mark_solid(const Image& scene, Box run) {
     static_assert(sizeof(Color) == 3, "Color is three packed bytes");
     const std::size_t w = static_cast<std::size_t>(width_);
-    const bool wide = vectorised();
+    const bool wide = vectorised(), wider = wide_vectorised();
     std::uint64_t found = 0;  // some bit of every word found
     for (int y = run.y0; y < run.y1; ++y) {
         const Color* px = scene.pixels().data() + static_cast<std::size_t>(y) * w;
@@ -138,7 +177,11 @@ bool ObstacleMap::mark_solid(const Image& scene, Box run) {
             const int end = std::min(run.x1, (x | 63) + 1);  // the end of x's word
             std::uint64_t word = 0;
 #if defined(__x86_64__) || defined(__i386__)
-            if (wide) {
+            if (wider && (x & 63) == 0 && end == x + 64 && (end < width_ || y + 1 < height_)) {
+                // A whole word at once: its 64 pixels, and two bytes after them
+                // (the next pixel's, in this row or the next), lie in the image.
+                word = solid64(px + x);
+            } else if (wide) {
                 // Sixteen at a time from x's group of sixteen (aligned in the row) as
                 // long as the group lies in the row, the cells outside [x, end)
                 // masked off; the row's last partial group one by one.

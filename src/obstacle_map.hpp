@@ -79,8 +79,11 @@ public:
     }
 
     // Whether the bits are found sixteen pixels at a time (SSSE3, where the CPU has
-    // it) rather than one by one; both give the same bits.
+    // it) rather than one by one, and whether whole words of 64 are found at once
+    // (AVX-512BW and BMI2, where the CPU has them; the rest of a row sixteen or one
+    // at a time); all give the same bits.
     static bool vectorised();
+    static bool wide_vectorised();
 
     // True when no obstacle lies in `box` clipped to the image: O(1) with the
     // summed-area table, O(area) without.

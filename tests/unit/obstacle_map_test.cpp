@@ -40,10 +40,13 @@ Image near_threshold_scene(int width, int height, std::mt19937& rng) {
 }
 
 TEST(ObstacleMap, BitsAreRuleOneAtEveryPixel) {
-    // Widths around the 16-pixel blocks and 64-bit words, so that the vector path,
-    // the pixel-by-pixel head and tail, and words split between them all run.
+    // Widths around the 16-pixel blocks and 64-bit words, so that the vector paths,
+    // the pixel-by-pixel head and tail, and words split between them all run: a
+    // word of 64 is found at once only if the two bytes after it lie in the image
+    // (widths 128, 192 and 256 end their rows with one, which the last row finds
+    // sixteen at a time).
     std::mt19937 rng(20261217);
-    for (const int width : {1, 5, 15, 16, 17, 47, 63, 64, 65, 100, 129, 200}) {
+    for (const int width : {1, 5, 15, 16, 17, 47, 63, 64, 65, 100, 128, 129, 192, 200, 256, 257}) {
         const int height = 1 + width % 7;
         const Image scene = near_threshold_scene(width, height, rng);
         const ObstacleMap map(scene);
@@ -59,11 +62,14 @@ TEST(ObstacleMap, BitsAreRuleOneAtEveryPixel) {
     }
 }
 
-TEST(ObstacleMap, TheVectorPathRunsWhereTheCpuHasIt) {
+TEST(ObstacleMap, TheVectorPathsRunWhereTheCpuHasThem) {
 #if defined(__x86_64__) || defined(__i386__)
     EXPECT_EQ(ObstacleMap::vectorised(), __builtin_cpu_supports("ssse3") != 0);
+    EXPECT_EQ(ObstacleMap::wide_vectorised(),
+              __builtin_cpu_supports("avx512bw") != 0 && __builtin_cpu_supports("bmi2") != 0);
 #else
     EXPECT_FALSE(ObstacleMap::vectorised());
+    EXPECT_FALSE(ObstacleMap::wide_vectorised());
 #endif
 }
 
