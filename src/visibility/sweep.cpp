@@ -94,20 +94,22 @@ void advance(const Window& w, WindowPixels& p) {
     p.rb += w.hi.n;
     if (p.rb >= w.hi.d) p.rb -= w.hi.d, ++p.b;
 }
-std::int64_t floor_div_signed(std::int64_t a, std::int64_t b) {                       // b > 0
-    return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
 
 // Analytic coverage (coverage.hpp): pixel j of step i spans the slopes
 // [(2j - 1) / (2i + 1), (2j + 1) / (2i - 1)], and its part in an octant is that
 // range clipped to [0, 1]. For a window [lo, hi] (0 <= lo < hi <= 1):
 //   the first pixel whose part meets (lo, hi):  (2j + 1) / (2i - 1) > lo;
-std::int64_t first_touch(const Window& w, std::int64_t i) {
-    return floor_div_signed(w.lo.n * (2 * i - 1) - w.lo.d, 2 * w.lo.d) + 1;
+//   the last one:                               (2j - 1) / (2i + 1) < hi.
+// Both follow from the window's own pixels p at step i (a = ceil(lo i), b =
+// floor(hi i)) without a division: pixel a's part meets (lo, hi), since
+// (2a + 1) / (2i - 1) > a / i >= lo, and pixel a - 2's does not, since
+// lo (2i - 1) > 2 (a - 1) - lo >= 2a - 3 (lo <= 1): the first is a - 1 or a.
+// Likewise the last is b or b + 1 (hi <= 1).
+std::int64_t first_touch(const Window& w, std::int64_t i, const WindowPixels& p) {
+    return (2 * p.a - 1) * w.lo.d > w.lo.n * (2 * i - 1) ? p.a - 1 : p.a;
 }
-//   the last one:                               (2j - 1) / (2i + 1) < hi;
-std::int64_t last_touch(const Window& w, std::int64_t i) {
-    return ceil_div(w.hi.n * (2 * i + 1) + w.hi.d, 2 * w.hi.d) - 1;
+std::int64_t last_touch(const Window& w, std::int64_t i, const WindowPixels& p) {
+    return (2 * p.b + 1) * w.hi.d < w.hi.n * (2 * i + 1) ? p.b + 1 : p.b;
 }
 //   the first whose whole part lies in [lo, hi]: max((2j - 1) / (2i + 1), 0) >= lo;
 //   the last one:                               min((2j + 1) / (2i - 1), 1) <= hi.
@@ -239,19 +241,19 @@ public:
             std::size_t kept = 0;
             for (std::size_t k = 0; k < windows_.size(); ++k) {
                 const Window w = windows_[k];
-                if (cov_) {  // kept while some pixel within the cap can still meet it
-                    // first_touch(w, i) > j_cap: pixel j_cap's part ends at or below lo.
-                    if ((2 * j_cap + 1) * w.lo.d <= w.lo.n * (2 * i - 1)) continue;
-                    windows_[kept] = w;
-                    pixels_[kept++] = pixels_[k];
-                    ++counts_.windows;
-                    continue;
-                }
                 WindowPixels p = pixels_[k];
                 if (p.i == i - 1 && p.i > 0) {
                     advance(w, p);
                 } else {
                     p = pixels_at(w, i);
+                }
+                if (cov_) {  // kept while some pixel within the cap can still meet it
+                    // first_touch(w, i) > j_cap: pixel j_cap's part ends at or below lo.
+                    if ((2 * j_cap + 1) * w.lo.d <= w.lo.n * (2 * i - 1)) continue;
+                    windows_[kept] = w;
+                    pixels_[kept++] = p;
+                    ++counts_.windows;
+                    continue;
                 }
                 if (p.a > j_cap) continue;  // beyond the targets or the reach, now and for every later step
                 windows_[kept] = w;
@@ -333,9 +335,11 @@ private:
     // cell cuts get their area.
     void cover_step(std::int64_t i, std::int64_t j_cap) {
         boundary_.clear();
-        for (const Window& w : windows_) {
+        for (std::size_t n = 0; n < windows_.size(); ++n) {
+            const Window& w = windows_[n];
             if (!(w.lo < w.hi)) continue;  // a zero-width window (between corners) lights no area
-            const std::int64_t t0 = std::max(first_touch(w, i), j_lo_), t1 = std::min(last_touch(w, i), j_cap);
+            const std::int64_t t0 = std::max(first_touch(w, i, pixels_[n]), j_lo_);
+            const std::int64_t t1 = std::min(last_touch(w, i, pixels_[n]), j_cap);
             if (t0 > t1) continue;
             const std::int64_t f0 = std::max(full_from(w, i, t0), t0), f1 = std::min(full_to(w, i, t1), t1);
             if (f0 > f1) {
