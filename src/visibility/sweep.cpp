@@ -346,8 +346,10 @@ private:
                 for (std::int64_t j = t0; j <= t1; ++j) boundary_.push_back(j);
                 continue;
             }
+            // In increasing j (the cut ends, then the cells below, then the far
+            // end), so that the step's list needs sorting only where two windows'
+            // ends share pixels.
             for (std::int64_t j = t0; j < f0; ++j) boundary_.push_back(j);
-            for (std::int64_t j = f1 + 1; j <= t1; ++j) boundary_.push_back(j);
             std::int64_t run = f0;
             if (f1 >= 1) {
                 solid_cells(i, std::max<std::int64_t>(f0 - 1, 0), f1 - 1);
@@ -360,6 +362,7 @@ private:
                 }
             }
             cover_full(i, run, f1);
+            for (std::int64_t j = f1 + 1; j <= t1; ++j) boundary_.push_back(j);
         }
         if (!std::is_sorted(boundary_.begin(), boundary_.end())) std::sort(boundary_.begin(), boundary_.end());
         boundary_.erase(std::unique(boundary_.begin(), boundary_.end()), boundary_.end());
