@@ -111,6 +111,10 @@ __attribute__((target("ssse3"))) std::uint32_t solid16(const Color* px) {
     return static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(sum, bound), sum)));
 }
 
+#endif
+
+// pext of 64-bit words exists on x86-64 only.
+#if defined(__x86_64__)
 // The 64 bytes of p + at..at + 63 whose sum with the next two is at most `bound`,
 // as a mask (bit i: byte at + i).
 __attribute__((target("avx512bw"))) std::uint64_t triple_sums_within(const std::uint8_t* p, int at, __m512i bound) {
@@ -145,7 +149,7 @@ __attribute__((target("avx512bw,bmi2"))) std::uint64_t solid64(const Color* px) 
 }  // namespace
 
 bool ObstacleMap::wide_vectorised() {
-#if defined(__x86_64__) || defined(__i386__)
+#if defined(__x86_64__)
     static const bool yes =
         largest_solid_sum() >= 0 && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("bmi2");
     return yes;
@@ -176,12 +180,15 @@ bool ObstacleMap::mark_solid(const Image& scene, Box run) {
         for (int x = run.x0; x < run.x1;) {
             const int end = std::min(run.x1, (x | 63) + 1);  // the end of x's word
             std::uint64_t word = 0;
-#if defined(__x86_64__) || defined(__i386__)
+#if defined(__x86_64__)
             if (wider && (x & 63) == 0 && end == x + 64 && (end < width_ || y + 1 < height_)) {
                 // A whole word at once: its 64 pixels, and two bytes after them
                 // (the next pixel's, in this row or the next), lie in the image.
                 word = solid64(px + x);
-            } else if (wide) {
+            } else
+#endif
+#if defined(__x86_64__) || defined(__i386__)
+            if (wide) {
                 // Sixteen at a time from x's group of sixteen (aligned in the row) as
                 // long as the group lies in the row, the cells outside [x, end)
                 // masked off; the row's last partial group one by one.
