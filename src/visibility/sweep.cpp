@@ -143,7 +143,19 @@ struct CoverageSink {
         std::uint8_t parts = 0;  // halves given (one per octant that lights some of it)
         std::uint8_t whole = 0;  // of which wholly lit (f = 1/2 each)
     };
-    explicit CoverageSink(std::size_t reach) : stride(reach + 1), halves(8 * stride) {}
+    // Ready for a light of this reach: every half empty, no interior pixel. A
+    // thread keeps its sink from one light to the next (allocating and clearing
+    // the lines anew cost as much as a light's partial pixels), so only the lines
+    // up to where the last light gave halves are cleared.
+    void reset(std::size_t reach) {
+        for (std::size_t line = 0; line < 8 && !halves.empty(); ++line) {
+            std::fill_n(halves.begin() + static_cast<std::ptrdiff_t>(line * stride), last[line] + 1, Half{});
+            last[line] = 0;
+        }
+        interior.clear();
+        stride = reach + 1;
+        if (halves.size() < 8 * stride) halves.resize(8 * stride);
+    }
     // Line `line`'s pixel i, to give a half to.
     Half& give(int line, std::int64_t i) {
         const auto at = static_cast<std::size_t>(i);
@@ -151,8 +163,8 @@ struct CoverageSink {
         return halves[static_cast<std::size_t>(line) * stride + at];
     }
     const Half& half(int line, std::size_t i) const { return halves[static_cast<std::size_t>(line) * stride + i]; }
-    std::size_t stride;                  // i = 0 .. reach on each line
-    std::vector<Half> halves;            // line-major
+    std::size_t stride = 0;              // i = 0 .. reach on each line
+    std::vector<Half> halves;            // line-major, at least 8 strides; empty past each line's last
     std::size_t last[8] = {};            // the farthest i given on each line (the rest are empty)
     std::vector<PartialPixel> interior;  // partial pixels inside an octant
 };
@@ -679,7 +691,8 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
     const Box box = targets.intersect(obstacles.bounds());
     CoverageMap map{.full = VisibilityMask(box), .partial = {}, .row_start = {}};
     if (box.empty() || max_d2 < 0) return map;
-    CoverageSink sink(static_cast<std::size_t>(integer_sqrt(max_d2)));
+    thread_local CoverageSink sink;
+    sink.reset(static_cast<std::size_t>(integer_sqrt(max_d2)));
     sweep_octants(obstacles, light, box, max_d2, SweepModel::exact, map.full, counts, &sink);
     // A pixel where two octants meet is wholly lit when both halves are.
     static constexpr int kStep[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
