@@ -115,7 +115,7 @@ void add_light(Color& sum, Color color, double k) {
 }
 std::uint64_t fixed_channel(std::uint8_t c, double k) {
     // 0 <= c * k <= 255, so the rounded value is at most kCap: no overflow.
-    return static_cast<std::uint64_t>(std::llround(static_cast<double>(c) * k * static_cast<double>(FixedColor::kOne)));
+    return round_non_negative(static_cast<double>(c) * k * static_cast<double>(FixedColor::kOne));
 }
 void add_light(FixedColor& sum, Color color, double k) {
     sum = saturating_add(sum,

@@ -52,6 +52,14 @@ struct FixedColor {
     bool saturated() const { return r == kCap && g == kCap && b == kCap; }
 };
 
+// x rounded to the nearest integer, halves up: std::llround for 0 <= x < 2^52,
+// inline (the library call was 8% of an analytic render). The truncation t is
+// floor(x), and x - t is exact there, so the comparison with 1/2 is too.
+constexpr std::uint64_t round_non_negative(double x) {
+    const auto t = static_cast<std::uint64_t>(x);
+    return t + (x - static_cast<double>(t) >= 0.5 ? 1 : 0);
+}
+
 constexpr std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
     // a, b <= kCap < 2^40, so the sum cannot wrap.
     return std::min(a + b, FixedColor::kCap);
