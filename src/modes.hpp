@@ -54,10 +54,12 @@ struct FixedColor {
 
 // x rounded to the nearest integer, halves up: std::llround for 0 <= x < 2^52,
 // inline (the library call was 8% of an analytic render). The truncation t is
-// floor(x), and x - t is exact there, so the comparison with 1/2 is too.
+// floor(x), and x - t is exact there, so the comparison with 1/2 is too. (Signed,
+// because converting a double to a signed 64-bit integer is one instruction on
+// x86-64 and to an unsigned one is a branch around two.)
 constexpr std::uint64_t round_non_negative(double x) {
-    const auto t = static_cast<std::uint64_t>(x);
-    return t + (x - static_cast<double>(t) >= 0.5 ? 1 : 0);
+    const auto t = static_cast<std::int64_t>(x);
+    return static_cast<std::uint64_t>(t) + (x - static_cast<double>(t) >= 0.5 ? 1 : 0);
 }
 
 constexpr std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
