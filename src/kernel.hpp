@@ -319,17 +319,14 @@ void add_counts(RenderStats& a, const RenderStats& b);
 // (a + k, y) of acc; counts pairs_considered, culled_by_radius (pairs beyond
 // max_d2), lit (pairs in runs) and shadowed (the rest within max_d2) into stats.
 // The mask holds only pixels within max_d2; `Mask` is VisibilityMask
-// (visibility/sweep.hpp; a template so that this header need not include it).
+// (visibility/sweep.hpp; a template so that this header need not include it), or
+// one without set_bounds() that may hold any pixel.
 template <class Mask, class Cell, class AddRun>
 void accumulate_runs(const Mask& mask, Box box, PixelLocation from, std::int64_t max_d2, Buffer<Cell>& acc,
                      RenderStats& stats, AddRun&& add_run) {
     if (box.empty()) return;
     std::uint64_t within = 0, count = 0;
-    RowsWithin rows(box, from, max_d2);
-    for (int y = box.y0; y < box.y1; ++y) {
-        const auto [x0, x1] = rows.at(y);
-        if (x0 >= x1) continue;
-        within += static_cast<std::uint64_t>(x1 - x0);
+    const auto visit_row = [&](int y, int x0, int x1) {
         Cell* cells = &acc.at(x0, y);  // cells[x - x0] is pixel (x, y)
         int first = x1, last = x0;     // the row's runs come left to right
         mask.for_each_run(y, x0, x1, [&](int a, int b) {
@@ -339,6 +336,27 @@ void accumulate_runs(const Mask& mask, Box box, PixelLocation from, std::int64_t
             add_run(cells + (a - x0), y, a, b);
         });
         if (first < last) acc.touch(y, first, last);
+    };
+    if (farthest_d2(from, box) <= max_d2) {
+        // Every pixel of the box is within reach: only the rows the mask sets
+        // something in need a visit (a light shut in by walls sets a few rows of
+        // a reach as large as the image).
+        within = static_cast<std::uint64_t>(box.area());
+        int y0 = box.y0, y1 = box.y1;
+        if constexpr (requires { mask.set_bounds(); }) {
+            const Box set = mask.set_bounds();
+            y0 = std::max(y0, set.y0);
+            y1 = std::min(y1, set.y1);
+        }
+        for (int y = y0; y < y1; ++y) visit_row(y, box.x0, box.x1);
+    } else {
+        RowsWithin rows(box, from, max_d2);
+        for (int y = box.y0; y < box.y1; ++y) {
+            const auto [x0, x1] = rows.at(y);
+            if (x0 >= x1) continue;
+            within += static_cast<std::uint64_t>(x1 - x0);
+            visit_row(y, x0, x1);
+        }
     }
     stats.pairs_considered += static_cast<std::uint64_t>(box.area());
     stats.culled_by_radius += static_cast<std::uint64_t>(box.area()) - within;
