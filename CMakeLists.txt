@@ -52,6 +52,7 @@ set(RAYCASTER_WARNINGS
 set(RAYCASTER_FP -ffp-contract=off)
 
 add_library(raycaster STATIC
+  src/bits.cpp
   src/falloff_steps.cpp
   src/zeroed_array.cpp
   src/kernel.cpp

@@ -45,7 +45,12 @@ inline void store(std::uint64_t* p, __m128i v) { _mm_storeu_si128(reinterpret_ca
 }  // namespace bits_detail
 #endif
 
-inline void transpose64(std::uint64_t a[64]) {
+// The same with AVX-512F (bits.cpp), eight words a vector: where the CPU has it,
+// transpose64 below takes this path (wide_transpose_available()).
+void transpose64_wide(std::uint64_t a[64]);
+bool wide_transpose_available();
+
+inline void transpose64_narrow(std::uint64_t a[64]) {
 #ifdef __SSE2__
     using namespace bits_detail;
     std::uint64_t m = 0x00000000FFFFFFFFull;
@@ -71,6 +76,14 @@ inline void transpose64(std::uint64_t a[64]) {
 #else
     transpose64_scalar(a);
 #endif
+}
+
+inline void transpose64(std::uint64_t a[64]) {
+    if (wide_transpose_available()) {
+        transpose64_wide(a);
+    } else {
+        transpose64_narrow(a);
+    }
 }
 
 // Whether any bit within [lo, hi) of the bit row `words` is set (lo < hi), a word

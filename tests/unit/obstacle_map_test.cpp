@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "bits.hpp"
@@ -217,20 +218,36 @@ TEST(Contributions, EveryChannelValueAtFactorsWhereTheProductCrossesAnInteger) {
 }
 
 TEST(Transpose64, BitCOfWordRBecomesBitROfWordC) {
-    // The definition, bit by bit, on random matrices and on each single bit.
-    std::mt19937_64 rng(20261217);
-    for (int trial = 0; trial < 4096 + 2000; ++trial) {
-        std::uint64_t a[64], t[64];
-        for (auto& word : a) word = trial < 4096 ? 0 : rng();
-        if (trial < 4096) a[trial / 64] = std::uint64_t{1} << (trial % 64);
-        std::copy(std::begin(a), std::end(a), std::begin(t));
-        detail::transpose64(t);
-        for (int r = 0; r < 64; ++r) {
-            for (int c = 0; c < 64; ++c) {
-                ASSERT_EQ((t[c] >> r) & 1u, (a[r] >> c) & 1u) << "trial " << trial << " row " << r << " column " << c;
+    // The definition, bit by bit, on random matrices and on each single bit, for
+    // each way this CPU can run: the dispatcher, SSE2 (or scalar) and AVX-512F.
+    using Transpose = void (*)(std::uint64_t*);
+    std::vector<std::pair<const char*, Transpose>> ways = {{"transpose64", detail::transpose64},
+                                                           {"narrow", detail::transpose64_narrow}};
+    if (detail::wide_transpose_available()) ways.emplace_back("wide", detail::transpose64_wide);
+    for (const auto& [name, transpose] : ways) {
+        std::mt19937_64 rng(20261217);
+        for (int trial = 0; trial < 4096 + 2000; ++trial) {
+            std::uint64_t a[64], t[64];
+            for (auto& word : a) word = trial < 4096 ? 0 : rng();
+            if (trial < 4096) a[trial / 64] = std::uint64_t{1} << (trial % 64);
+            std::copy(std::begin(a), std::end(a), std::begin(t));
+            transpose(t);
+            for (int r = 0; r < 64; ++r) {
+                for (int c = 0; c < 64; ++c) {
+                    ASSERT_EQ((t[c] >> r) & 1u, (a[r] >> c) & 1u)
+                        << name << ", trial " << trial << " row " << r << " column " << c;
+                }
             }
         }
     }
+}
+
+TEST(Transpose64, TheWidePathRunsWhereTheCpuHasIt) {
+#if defined(__x86_64__)
+    EXPECT_EQ(detail::wide_transpose_available(), __builtin_cpu_supports("avx512f") != 0);
+#else
+    EXPECT_FALSE(detail::wide_transpose_available());
+#endif
 }
 
 TEST(AnySet, FindsASetBitInEveryRangeOfThreeWords) {
