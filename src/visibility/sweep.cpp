@@ -156,6 +156,15 @@ struct CoverageSink {
         stride = reach + 1;
         if (halves.size() < 8 * stride) halves.resize(8 * stride);
     }
+    // Gives the memory back when the lines are longer than kKept bytes (a reach of
+    // more than 8191 pixels): what a thread keeps between lights stays small.
+    void release_if_large() {
+        if (halves.size() * sizeof(Half) <= kKept) return;
+        halves = {};
+        interior = {};
+        std::fill(std::begin(last), std::end(last), std::size_t{0});
+    }
+    static constexpr std::size_t kKept = std::size_t{1} << 20;
     // Line `line`'s pixel i, to give a half to.
     Half& give(int line, std::int64_t i) {
         const auto at = static_cast<std::size_t>(i);
@@ -716,6 +725,7 @@ CoverageMap sweep_coverage(const ObstacleMap& obstacles, PixelLocation light, Bo
     for (std::size_t r = 0; r < rows; ++r) map.row_start[r + 1] += map.row_start[r];
     map.partial.resize(sink.interior.size());
     for (const PartialPixel& p : sink.interior) map.partial[map.row_start[static_cast<std::size_t>(p.y - box.y0)]++] = p;
+    sink.release_if_large();
     // Each row's start moved to the next row's: shift back.
     for (std::size_t r = rows; r > 0; --r) map.row_start[r] = map.row_start[r - 1];
     map.row_start[0] = 0;

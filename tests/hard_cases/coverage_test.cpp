@@ -280,6 +280,22 @@ TEST(AnalyticCoverage, OpenSceneIsWhollyLit) {
     }
 }
 
+TEST(AnalyticCoverage, AReachBeyondWhatAThreadKeepsThenShortOnes) {
+    // A reach of 9000 pixels needs more memory for the lines where octants meet
+    // than a thread keeps between lights (sweep.cpp, CoverageSink): it is given
+    // back after the light, and the next lights, on the same thread, start from
+    // nothing. The open column is wholly lit, f = 1 exactly; the short lights
+    // after it match the scan lines.
+    const Image scene(3, 9000, Color{200, 200, 200});
+    const detail::ObstacleMap map(scene);
+    detail::SweepCounts counts;
+    std::size_t partial = 0;
+    const std::vector<double> f = coverage_of(map, PixelLocation{1, 0}, counts, &partial);
+    for (double v : f) ASSERT_EQ(v, 1.0);
+    EXPECT_EQ(partial, 0u);
+    against_reference(1404, 200, 12, 10, 40);
+}
+
 TEST(AnalyticCoverage, NothingBehindAThickWall) {
     // A wall three cells thick at x = 5..7 across the whole height: every point
     // beyond it (x >= 8) is cut off from a light at x = 1.
