@@ -46,7 +46,8 @@ inline void store(std::uint64_t* p, __m128i v) { _mm_storeu_si128(reinterpret_ca
 #endif
 
 // The same with AVX-512F (bits.cpp), eight words a vector: where the CPU has it,
-// transpose64 below takes this path (wide_transpose_available()).
+// transpose64 below takes this path (wide_transpose_available()). Only for CPUs
+// that have it: elsewhere the instructions fault.
 void transpose64_wide(std::uint64_t a[64]);
 bool wide_transpose_available();
 

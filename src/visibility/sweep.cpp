@@ -153,16 +153,20 @@ struct CoverageSink {
             last[line] = 0;
         }
         interior.clear();
+        // Grown before the stride changes, so that a failed allocation leaves the
+        // lines as the last light left them (and cleared).
+        if (halves.size() < 8 * (reach + 1)) halves.resize(8 * (reach + 1));
         stride = reach + 1;
-        if (halves.size() < 8 * stride) halves.resize(8 * stride);
     }
-    // Gives the memory back when the lines are longer than kKept bytes (a reach of
-    // more than 8191 pixels): what a thread keeps between lights stays small.
+    // Gives the memory back when the lines or the list of partial pixels take
+    // more than kKept bytes (the lines: a reach of more than 8191 pixels), so that
+    // what a thread keeps between lights stays small.
     void release_if_large() {
-        if (halves.size() * sizeof(Half) <= kKept) return;
-        halves = {};
-        interior = {};
-        std::fill(std::begin(last), std::end(last), std::size_t{0});
+        if (halves.size() * sizeof(Half) > kKept) {
+            halves = {};
+            std::fill(std::begin(last), std::end(last), std::size_t{0});
+        }
+        if (interior.capacity() * sizeof(PartialPixel) > kKept) interior = {};
     }
     static constexpr std::size_t kKept = std::size_t{1} << 20;
     // Line `line`'s pixel i, to give a half to.

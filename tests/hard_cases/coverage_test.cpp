@@ -282,10 +282,10 @@ TEST(AnalyticCoverage, OpenSceneIsWhollyLit) {
 
 TEST(AnalyticCoverage, AReachBeyondWhatAThreadKeepsThenShortOnes) {
     // A reach of 9000 pixels needs more memory for the lines where octants meet
-    // than a thread keeps between lights (sweep.cpp, CoverageSink): it is given
-    // back after the light, and the next lights, on the same thread, start from
-    // nothing. The open column is wholly lit, f = 1 exactly; the short lights
-    // after it match the scan lines.
+    // than a thread keeps between lights (sweep.cpp, CoverageSink), which gives it
+    // back after the light: the lights after it, on the same thread, must still
+    // start from empty lines. The open column is wholly lit, f = 1 exactly; the
+    // short lights after it match the scan lines.
     const Image scene(3, 9000, Color{200, 200, 200});
     const detail::ObstacleMap map(scene);
     detail::SweepCounts counts;
