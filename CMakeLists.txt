@@ -68,8 +68,7 @@ add_library(raycaster STATIC
   src/obstacle_map.cpp
   src/quality.cpp
   src/visibility/exact.cpp
-  src/visibility/sweep.cpp
-  src/visibility/coverage.cpp)
+  src/visibility/sweep.cpp)
 add_library(raycaster::raycaster ALIAS raycaster)
 # raycaster/version.hpp: the project version, for --version and for users.
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/raycaster/version.hpp @ONLY)

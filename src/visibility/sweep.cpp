@@ -209,8 +209,7 @@ Window blocked(SweepModel model, std::int64_t c, std::int64_t k) {
 struct SweepLists {
     std::vector<Window> windows, next;
     std::vector<WindowPixels> pixels, next_pixels;  // windows[k]'s and next[k]'s (the centres' sweep)
-    std::vector<std::int64_t> solids;    // scratch for cut()
-    std::vector<std::int64_t> boundary;  // scratch for cover_step()
+    std::vector<std::int64_t> solids;    // scratch for cut() and cover_step()
 };
 
 class OctantSweep {
@@ -222,7 +221,7 @@ public:
           lag_(model == SweepModel::course ? 2 : 1),
           max_d2_(max_d2), rows_(rows), columns_(columns), counts_(counts),
           windows_(lists.windows), next_(lists.next), pixels_(lists.pixels), next_pixels_(lists.next_pixels),
-          solids_(lists.solids), cov_(coverage), boundary_(lists.boundary) {
+          solids_(lists.solids), cov_(coverage) {
         windows_.clear();
         pixels_.clear();
         // The targets' extent in local coordinates: i in [i_lo, i_hi], j in [j_lo, j_hi].
@@ -359,7 +358,14 @@ private:
     // runs, unless the solid cell below cuts them; the pixels a window end or such a
     // cell cuts get their area.
     void cover_step(std::int64_t i, std::int64_t j_cap) {
-        boundary_.clear();
+        // Each cut pixel is taken once, with every window that meets it, since no
+        // pixel meets two windows. Two windows are apart by at least one cell's
+        // blocked interval B (cell (c, k), c <= i - 1), and a pixel's part P at step
+        // i would need P.lo < B.lo and B.hi < P.hi to meet both. With a = 2c, b = 2i,
+        // u = 2k, v = 2j these are (u - 1)(b + 1) > (v - 1)(a + 1) and
+        // (u + 1)(b - 1) < (v + 1)(a - 1); the second minus the first gives
+        // u - v > b - a, so u >= v + b - a + 2, and then (u + 1)(b - 1) >=
+        // (v + b - a + 3)(b - 1) > (v + 1)(a - 1), against the second: never.
         for (std::size_t n = 0; n < windows_.size(); ++n) {
             const Window& w = windows_[n];
             if (!(w.lo < w.hi)) continue;  // a zero-width window (between corners) lights no area
@@ -368,13 +374,11 @@ private:
             if (t0 > t1) continue;
             const std::int64_t f0 = std::max(full_from(w, i, t0), t0), f1 = std::min(full_to(w, i, t1), t1);
             if (f0 > f1) {
-                for (std::int64_t j = t0; j <= t1; ++j) boundary_.push_back(j);
+                for (std::int64_t j = t0; j <= t1; ++j) cover_pixel(i, j);
                 continue;
             }
-            // In increasing j (the cut ends, then the cells below, then the far
-            // end), so that the step's list needs sorting only where two windows'
-            // ends share pixels.
-            for (std::int64_t j = t0; j < f0; ++j) boundary_.push_back(j);
+            // In increasing j: the cut ends, then the cells below, then the far end.
+            for (std::int64_t j = t0; j < f0; ++j) cover_pixel(i, j);
             std::int64_t run = f0;
             if (f1 >= 1) {
                 solid_cells(i, std::max<std::int64_t>(f0 - 1, 0), f1 - 1);
@@ -382,16 +386,13 @@ private:
                     const std::int64_t j = k + 1;  // rule (b): rays into pixel j's bottom cross cell k
                     if (j < std::max<std::int64_t>(f0, 1) || j > f1) continue;
                     cover_full(i, run, j - 1);
-                    boundary_.push_back(j);
+                    cover_pixel(i, j);
                     run = j + 1;
                 }
             }
             cover_full(i, run, f1);
-            for (std::int64_t j = f1 + 1; j <= t1; ++j) boundary_.push_back(j);
+            for (std::int64_t j = f1 + 1; j <= t1; ++j) cover_pixel(i, j);
         }
-        if (!std::is_sorted(boundary_.begin(), boundary_.end())) std::sort(boundary_.begin(), boundary_.end());
-        boundary_.erase(std::unique(boundary_.begin(), boundary_.end()), boundary_.end());
-        for (const std::int64_t j : boundary_) cover_pixel(i, j);
     }
 
     // Pixels j0..j1 of step i whose part this octant lights wholly.
@@ -596,7 +597,6 @@ private:
     std::vector<WindowPixels>& next_pixels_;
     std::vector<std::int64_t>& solids_;
     CoverageSink* cov_ = nullptr;  // set: analytic coverage instead of centres
-    std::vector<std::int64_t>& boundary_;
 };
 
 }  // namespace
