@@ -110,6 +110,30 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     };
     const bool share_bands = chunk == 0 && threads > 1;
     std::vector<LastPass> last_passes(share_bands ? piece_count : 0);
+    // Blocks whose thread has neither opened their last pass nor finished the block
+    // (or given it up to an exception): a thread whose block is done waits for
+    // them, since each may yet open a last pass to share. A block's lights are
+    // often lit in two passes, the second for the plans another thread was still
+    // building during the first, and only the second is shared: on large_dense.png
+    // (8 lights of 1e5, 2 threads) the thread whose block was done first left
+    // before the other opened it, idle for the last 10 of 54 us; waiting, it took
+    // 2 of the other block's 5 bands and the render took 52 us (a loop of 400
+    // renders, AMD EPYC, 2 vCPUs, 2026-12-22).
+    // With more threads than cores, a thread whose block is done leaves at once
+    // instead (waiting would take a core from one with work).
+    const bool wait_for_last_passes = share_bands && threads <= core_count();
+    std::atomic<std::size_t> unopened{wait_for_last_passes ? piece_count : 0};
+    // Counts a thread's block as opened exactly once: at open(), or when the thread
+    // leaves its share, however it leaves (an exception in the map's building or a
+    // plan included), so that no thread waits for it for ever.
+    struct Opened {
+        std::atomic<std::size_t>* unopened;
+        void open() {
+            if (unopened) unopened->fetch_sub(1, std::memory_order_release);
+            unopened = nullptr;
+        }
+        ~Opened() { open(); }
+    };
     std::vector<int> taken(threads, 0);  // pieces lit by each thread, for RenderStats::column_pieces
     // What an exception from thread t says it was doing: the piece it was on.
     std::vector<Range> lighting(threads);
@@ -127,6 +151,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // Progress: each light over a block or chunk, and its shading, one piece.
     ProgressCounter progress(job.progress, piece_count * (count + 1));
     run_on_threads(threads, [&](std::size_t t) {
+        Opened opened{.unopened = wait_for_last_passes ? &unopened : nullptr};  // blocks: thread t's is block t
         if (job.prepare) job.prepare();
         const std::size_t first = split(count, threads, t).begin;
         bool block_done = false;
@@ -234,6 +259,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                         last.lights = ready, last.plans = plans;
                         last.next.store(1, std::memory_order_relaxed);  // the first band is this thread's
                         last.open.store(true, std::memory_order_release);
+                        opened.open();
                         take_bands(p, 0);
                         spin_until([&] { return last.done.load(std::memory_order_acquire) >= bands; });
                     } else {
@@ -251,10 +277,12 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             ++taken[t];
             progress.advance();
         }
-        // This thread's block is done: take bands of blocks still in their last
-        // pass, the one with the most left first, while any is left.
+        // This thread's block is done: take bands of blocks in their last pass, the
+        // one with the most left first, until every block has opened its last pass
+        // (or ended) and none has a band left.
         if (!share_bands) return;
-        for (;;) {
+        opened.open();  // its block has ended (without a last pass when no light reaches it)
+        const auto most_left = [&] {
             std::size_t best = piece_count;
             int most = 0;
             for (std::size_t q = 0; q < piece_count; ++q) {
@@ -263,9 +291,19 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                 const int left = last.bands - last.next.load(std::memory_order_relaxed);
                 if (left > most) best = q, most = left;
             }
-            if (best == piece_count) return;
-            lighting[t] = piece(best);
-            take_bands(best, last_passes[best].next.fetch_add(1, std::memory_order_relaxed));
+            return best;
+        };
+        for (;;) {
+            // Read before the scan: once it is 0, every last pass is open to the scan.
+            const bool waiting = unopened.load(std::memory_order_acquire) > 0;
+            const std::size_t best = most_left();
+            if (best < piece_count) {
+                lighting[t] = piece(best);
+                take_bands(best, last_passes[best].next.fetch_add(1, std::memory_order_relaxed));
+                continue;
+            }
+            if (!waiting) return;
+            spin_until([&] { return unopened.load(std::memory_order_acquire) == 0 || most_left() < piece_count; });
         }
     }, share);
     for (const RenderStats& s : per_thread) add_counts(stats, s);

@@ -35,10 +35,7 @@ constexpr std::chrono::microseconds kWorkerSpin{1000};
 constexpr std::chrono::microseconds kCallerSpin{2000};
 
 // Whether a call of `count` threads spins: no more threads than cores.
-bool spins(std::size_t count) {
-    static const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-    return count <= cores;
-}
+bool spins(std::size_t count) { return count <= core_count(); }
 
 // A pool thread: `call` and `quit` are atomics that a spinning worker polls, set
 // under g_mutex; the rest but `thread` is guarded by g_mutex.
@@ -248,6 +245,11 @@ PoolCloser g_closer;
 }  // namespace
 
 void set_thread_create_for_testing(ThreadCreateFn create) { g_create = create; }
+
+std::size_t core_count() {
+    static const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+    return cores;
+}
 
 std::size_t parked_thread_limit() {
     static const std::size_t limit = std::max<std::size_t>(2, std::thread::hardware_concurrency());

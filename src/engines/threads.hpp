@@ -67,6 +67,12 @@ void warm_pooled_threads(std::size_t count);
 // The most workers left parked between calls: max(2, the core count).
 std::size_t parked_thread_limit();
 
+// The cores the system reports (std::thread::hardware_concurrency, at least 1).
+// A share that waits for another by spinning should do so only in a call of no
+// more threads than this: with more, the spinner takes a core from a thread with
+// work (see warm_pooled_threads).
+std::size_t core_count();
+
 // Test hook: joins the workers parked now (those busy in a call are left alone)
 // and returns how many, so that the next call starts its workers afresh through
 // the create seam.

@@ -431,6 +431,88 @@ TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
     }
 }
 
+// Two lights over two blocks, where the left block (the caller's) must light its
+// lights in two passes: the other thread holds light 1's plan, which takes 60 ms
+// to make, while the caller's first pass lights light 0 over the left block (4
+// bands of 30 ms). The right block's bands take no time. Logs which thread lit
+// each of the left block's bands of light 1 (its second, last pass).
+class TwoPassKernel final : public detail::Kernel {
+public:
+    static constexpr int kColumns = 256, kRows = 512;  // two blocks of 128 columns, 4 bands of 128 rows
+    explicit TwoPassKernel(const std::vector<PreparedLight>& lights) : lights_(lights) {}
+    struct Plan final : LightSetup {
+        explicit Plan(std::size_t i) : index(i) {}
+        std::size_t index;
+    };
+    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override {
+        return std::make_unique<CountBuffer>(box);
+    }
+    Box reach(const PreparedLight&) const override { return {.x0 = 0, .y0 = 0, .x1 = kColumns, .y1 = kRows}; }
+    std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats&) const override {
+        const auto index = static_cast<std::size_t>(&light - lights_.data());
+        // Light 0's plan takes long enough for the other thread to be making light 1's.
+        std::this_thread::sleep_for(std::chrono::milliseconds(index == 0 ? 20 : 60));
+        return std::make_unique<Plan>(index);
+    }
+    void light(const PreparedLight&, Box, LightBuffer&, RenderStats&) const override {
+        ADD_FAILURE() << "the column engine passes a plan";
+    }
+    void light(const PreparedLight&, const LightSetup* plan, Box region, LightBuffer& buf,
+               RenderStats&) const override {
+        auto& counts = static_cast<CountBuffer&>(buf);
+        for (int y = region.y0; y < region.y1; ++y) {
+            for (int x = region.x0; x < region.x1; ++x) ++counts.at(x, y);
+        }
+        if (region.x0 != 0) return;
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        if (static_cast<const Plan*>(plan)->index != 1) return;
+        const std::lock_guard<std::mutex> lock(mutex_);
+        light1_left_.emplace(region.y0, std::this_thread::get_id());
+    }
+    void shade(const LightBuffer& buf, Box region, Image& out) const override {
+        const auto& counts = static_cast<const CountBuffer&>(buf);
+        for (int y = region.y0; y < region.y1; ++y) {
+            for (int x = region.x0; x < region.x1; ++x) {
+                out.at(x, y) = Color{static_cast<std::uint8_t>(counts.at(x, y)), 0, 0};
+            }
+        }
+    }
+    // The left block's bands of light 1 (by first row) -> the thread that lit it.
+    std::multimap<int, std::thread::id> light1_left() const {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        return light1_left_;
+    }
+
+private:
+    const std::vector<PreparedLight>& lights_;
+    mutable std::mutex mutex_;
+    mutable std::multimap<int, std::thread::id> light1_left_;
+};
+
+TEST(Scheduling, ColumnsEngineWaitsForALastPassThatOpensLater) {
+    // The right block is done at about 60 ms; the left block's last pass (light 1)
+    // opens at about 140 ms. The right block's thread waits for it and takes some of
+    // its bands, instead of leaving the caller to light all four alone.
+    const std::vector<PreparedLight> lights(2);
+    const TwoPassKernel kernel(lights);
+    const detail::RenderJob job{.kernel = kernel,
+                                .image = {.x0 = 0, .y0 = 0, .x1 = TwoPassKernel::kColumns,
+                                          .y1 = TwoPassKernel::kRows},
+                                .lights = lights,
+                                .max_threads = 2,
+                                .column_chunk = 0};
+    RenderStats stats;
+    const Image out = detail::run_parallel_columns(job, stats);
+    const auto bands = kernel.light1_left();
+    ASSERT_EQ(bands.size(), 4u);
+    const std::thread::id caller = std::this_thread::get_id();
+    const auto by_other = std::count_if(bands.begin(), bands.end(), [&](const auto& b) { return b.second != caller; });
+    EXPECT_GE(by_other, 1) << "the other thread left before the left block's last pass opened";
+    for (int y = 0; y < TwoPassKernel::kRows; ++y) {
+        for (int x = 0; x < TwoPassKernel::kColumns; ++x) ASSERT_EQ(out.at(x, y), (Color{2, 0, 0})) << x << ", " << y;
+    }
+}
+
 TEST(Scheduling, ColumnsEngineExceptionNamesTheThreadAndItsColumns) {
     // 23 columns in 3 blocks: 0-7, 8-15, 16-22. Light 1 fails on column 10's block.
     EXPECT_EQ(message_of(Engine::columns, 3, 0, 4, 1, 10),
