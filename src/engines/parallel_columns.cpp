@@ -110,29 +110,33 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     };
     const bool share_bands = chunk == 0 && threads > 1;
     std::vector<LastPass> last_passes(share_bands ? piece_count : 0);
-    // Blocks whose thread has neither opened their last pass nor finished the block
-    // (or given it up to an exception): a thread whose block is done waits for
-    // them, since each may yet open a last pass to share. A block's lights are
-    // often lit in two passes, the second for the plans another thread was still
-    // building during the first, and only the second is shared: on large_dense.png
-    // (8 lights of 1e5, 2 threads) the thread whose block was done first left
-    // before the other opened it, idle for the last 10 of 54 us; waiting, it took
-    // 2 of the other block's 5 bands and the render took 52 us (a loop of 400
-    // renders, AMD EPYC, 2 vCPUs, 2026-12-22).
-    // With more threads than cores, a thread whose block is done leaves at once
-    // instead (waiting would take a core from one with work).
+    // Blocks in their last group of lights whose thread has neither opened the last
+    // pass nor finished the block (or given it up to an exception): a thread whose
+    // block is done waits for them, since each is about to open a last pass to
+    // share. A block's last group is often lit in two passes, the second for the
+    // plans another thread was still building during the first, and only the second
+    // is shared: on large_dense.png (8 lights of 1e5, 2 threads) the thread whose
+    // block was done first left before the other opened it, idle for the last 10 of
+    // 54 us; waiting, it took 2 of the other block's 5 bands and the render took 52
+    // us (a loop of 400 renders, AMD EPYC, 2 vCPUs, 2026-12-22). A block still in an
+    // earlier group is not waited for (that could be most of a render), nor is any
+    // with more threads than cores (waiting would take a core from one with work).
     const bool wait_for_last_passes = share_bands && threads <= core_count();
-    std::atomic<std::size_t> unopened{wait_for_last_passes ? piece_count : 0};
-    // Counts a thread's block as opened exactly once: at open(), or when the thread
-    // leaves its share, however it leaves (an exception in the map's building or a
-    // plan included), so that no thread waits for it for ever.
-    struct Opened {
-        std::atomic<std::size_t>* unopened;
-        void open() {
-            if (unopened) unopened->fetch_sub(1, std::memory_order_release);
-            unopened = nullptr;
+    std::atomic<std::size_t> closing{0};
+    // Counts a block in `closing` from its last group's start until its last pass
+    // opens or the group ends, however it ends, so that no thread waits for ever.
+    struct Closing {
+        std::atomic<std::size_t>* closing;
+        explicit Closing(std::atomic<std::size_t>* c) : closing(c) {
+            if (closing) closing->fetch_add(1, std::memory_order_relaxed);
         }
-        ~Opened() { open(); }
+        Closing(const Closing&) = delete;
+        Closing& operator=(const Closing&) = delete;
+        void opened() {
+            if (closing) closing->fetch_sub(1, std::memory_order_release);
+            closing = nullptr;
+        }
+        ~Closing() { opened(); }
     };
     std::vector<int> taken(threads, 0);  // pieces lit by each thread, for RenderStats::column_pieces
     // What an exception from thread t says it was doing: the piece it was on.
@@ -151,7 +155,6 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // Progress: each light over a block or chunk, and its shading, one piece.
     ProgressCounter progress(job.progress, piece_count * (count + 1));
     run_on_threads(threads, [&](std::size_t t) {
-        Opened opened{.unopened = wait_for_last_passes ? &unopened : nullptr};  // blocks: thread t's is block t
         if (job.prepare) job.prepare();
         const std::size_t first = split(count, threads, t).begin;
         bool block_done = false;
@@ -215,6 +218,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                 // what it has instead of waiting. Only when none is free does it
                 // wait, for the first.
                 const bool last_group = g + kLightsPerGroup >= left.size();
+                Closing closing_group(last_group && wait_for_last_passes ? &closing : nullptr);
                 std::vector<const LightSetup*> plans(count, nullptr);
                 std::vector<std::size_t> pending = group;
                 while (!pending.empty()) {
@@ -259,7 +263,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                         last.lights = ready, last.plans = plans;
                         last.next.store(1, std::memory_order_relaxed);  // the first band is this thread's
                         last.open.store(true, std::memory_order_release);
-                        opened.open();
+                        closing_group.opened();
                         take_bands(p, 0);
                         spin_until([&] { return last.done.load(std::memory_order_acquire) >= bands; });
                     } else {
@@ -278,10 +282,9 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             progress.advance();
         }
         // This thread's block is done: take bands of blocks in their last pass, the
-        // one with the most left first, until every block has opened its last pass
-        // (or ended) and none has a band left.
+        // one with the most left first, until no block is about to open one and
+        // none has a band left.
         if (!share_bands) return;
-        opened.open();  // its block has ended (without a last pass when no light reaches it)
         const auto most_left = [&] {
             std::size_t best = piece_count;
             int most = 0;
@@ -294,8 +297,8 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             return best;
         };
         for (;;) {
-            // Read before the scan: once it is 0, every last pass is open to the scan.
-            const bool waiting = unopened.load(std::memory_order_acquire) > 0;
+            // Read before the scan: a last pass opened before `closing` fell is seen by it.
+            const bool waiting = closing.load(std::memory_order_acquire) > 0;
             const std::size_t best = most_left();
             if (best < piece_count) {
                 lighting[t] = piece(best);
@@ -303,7 +306,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                 continue;
             }
             if (!waiting) return;
-            spin_until([&] { return unopened.load(std::memory_order_acquire) == 0 || most_left() < piece_count; });
+            spin_until([&] { return closing.load(std::memory_order_acquire) == 0 || most_left() < piece_count; });
         }
     }, share);
     for (const RenderStats& s : per_thread) add_counts(stats, s);

@@ -434,8 +434,9 @@ TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
 // Two lights over two blocks, where the left block (the caller's) must light its
 // lights in two passes: the other thread holds light 1's plan, which takes 60 ms
 // to make, while the caller's first pass lights light 0 over the left block (4
-// bands of 30 ms). The right block's bands take no time. Logs which thread lit
-// each of the left block's bands of light 1 (its second, last pass).
+// bands of 30 ms). Light 0's plan is not made before light 1's has begun, so
+// that the caller always finds light 1 held. The right block's bands take no
+// time. Logs which thread lit each of the left block's bands, by light.
 class TwoPassKernel final : public detail::Kernel {
 public:
     static constexpr int kColumns = 256, kRows = 512;  // two blocks of 128 columns, 4 bands of 128 rows
@@ -450,8 +451,16 @@ public:
     Box reach(const PreparedLight&) const override { return {.x0 = 0, .y0 = 0, .x1 = kColumns, .y1 = kRows}; }
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats&) const override {
         const auto index = static_cast<std::size_t>(&light - lights_.data());
-        // Light 0's plan takes long enough for the other thread to be making light 1's.
-        std::this_thread::sleep_for(std::chrono::milliseconds(index == 0 ? 20 : 60));
+        if (index == 1) {
+            light1_begun_ = true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(60));
+        } else {
+            const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+            while (!light1_begun_ && std::chrono::steady_clock::now() < give_up) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            }
+            EXPECT_TRUE(light1_begun_) << "light 1's plan was not begun within 10 s";
+        }
         return std::make_unique<Plan>(index);
     }
     void light(const PreparedLight&, Box, LightBuffer&, RenderStats&) const override {
@@ -465,9 +474,8 @@ public:
         }
         if (region.x0 != 0) return;
         std::this_thread::sleep_for(std::chrono::milliseconds(30));
-        if (static_cast<const Plan*>(plan)->index != 1) return;
         const std::lock_guard<std::mutex> lock(mutex_);
-        light1_left_.emplace(region.y0, std::this_thread::get_id());
+        left_[static_cast<const Plan*>(plan)->index].emplace(region.y0, std::this_thread::get_id());
     }
     void shade(const LightBuffer& buf, Box region, Image& out) const override {
         const auto& counts = static_cast<const CountBuffer&>(buf);
@@ -477,22 +485,25 @@ public:
             }
         }
     }
-    // The left block's bands of light 1 (by first row) -> the thread that lit it.
-    std::multimap<int, std::thread::id> light1_left() const {
+    // Light i's bands of the left block (by first row) -> the thread that lit it.
+    std::multimap<int, std::thread::id> left(std::size_t i) const {
         const std::lock_guard<std::mutex> lock(mutex_);
-        return light1_left_;
+        return left_[i];
     }
 
 private:
     const std::vector<PreparedLight>& lights_;
+    mutable std::atomic<bool> light1_begun_{false};
     mutable std::mutex mutex_;
-    mutable std::multimap<int, std::thread::id> light1_left_;
+    mutable std::multimap<int, std::thread::id> left_[2];
 };
 
 TEST(Scheduling, ColumnsEngineWaitsForALastPassThatOpensLater) {
     // The right block is done at about 60 ms; the left block's last pass (light 1)
     // opens at about 140 ms. The right block's thread waits for it and takes some of
-    // its bands, instead of leaving the caller to light all four alone.
+    // its bands, instead of leaving the caller to light all four alone. (With one
+    // core the engine does not wait: a waiting thread would keep the core.)
+    if (detail::core_count() < 2) GTEST_SKIP() << "one core: the column engine's threads do not wait";
     const std::vector<PreparedLight> lights(2);
     const TwoPassKernel kernel(lights);
     const detail::RenderJob job{.kernel = kernel,
@@ -503,11 +514,16 @@ TEST(Scheduling, ColumnsEngineWaitsForALastPassThatOpensLater) {
                                 .column_chunk = 0};
     RenderStats stats;
     const Image out = detail::run_parallel_columns(job, stats);
-    const auto bands = kernel.light1_left();
-    ASSERT_EQ(bands.size(), 4u);
     const std::thread::id caller = std::this_thread::get_id();
-    const auto by_other = std::count_if(bands.begin(), bands.end(), [&](const auto& b) { return b.second != caller; });
-    EXPECT_GE(by_other, 1) << "the other thread left before the left block's last pass opened";
+    const auto by_caller = [&](const std::multimap<int, std::thread::id>& bands) {
+        return std::count_if(bands.begin(), bands.end(), [&](const auto& b) { return b.second == caller; });
+    };
+    // The setting: light 0 in a first pass of the caller's own, light 1 in the last.
+    const auto first = kernel.left(0), last = kernel.left(1);
+    ASSERT_EQ(first.size(), 4u);
+    ASSERT_EQ(by_caller(first), 4) << "light 0 was not lit in a first pass of the caller's own";
+    ASSERT_EQ(last.size(), 4u);
+    EXPECT_LT(by_caller(last), 4) << "the other thread left before the left block's last pass opened";
     for (int y = 0; y < TwoPassKernel::kRows; ++y) {
         for (int x = 0; x < TwoPassKernel::kColumns; ++x) ASSERT_EQ(out.at(x, y), (Color{2, 0, 0})) << x << ", " << y;
     }
