@@ -252,7 +252,7 @@ std::size_t core_count() {
 }
 
 std::size_t parked_thread_limit() {
-    static const std::size_t limit = std::max<std::size_t>(2, std::thread::hardware_concurrency());
+    static const std::size_t limit = std::max<std::size_t>(2, core_count());
     return limit;
 }
 
