@@ -234,8 +234,9 @@ LightKernel::LightKernel(const Image& scene, const ObstacleMap& obstacles, const
 
 LightKernel::~LightKernel() = default;
 
-std::unique_ptr<LightBuffer> LightKernel::make_buffer(Box box, Image& out) const {
+std::unique_ptr<LightBuffer> LightKernel::make_buffer(Box box, Image& out, Summing summing) const {
     if (options_.shading == Shading::precise) return std::make_unique<Buffer<FixedColor>>(box);
+    if (summing == Summing::apart) return std::make_unique<Buffer<Color>>(box);
     return std::make_unique<Buffer<Color>>(box, out.pixels().data(), out.width());
 }
 
@@ -719,12 +720,16 @@ void LightKernel::shade(const LightBuffer& buffer, Box region, Image& out) const
         }
         return;
     }
-    // The buffer is `out` itself (make_buffer): each pixel's light becomes its colour.
+    // Each pixel's light becomes its colour, in `out` itself (make_buffer), where a
+    // buffer summing apart first copies it.
     const auto& acc = static_cast<const Buffer<Color>&>(buffer);
     for (int y = region.y0; y < region.y1; ++y) {
         const auto [x0, x1] = lit_span(acc, region, y);
         if (x0 >= x1) continue;
         Color* light = &out.at(x0, y);
+        if (acc.own_cells()) {
+            std::memcpy(static_cast<void*>(light), &acc.at(x0, y), 3 * static_cast<std::size_t>(x1 - x0));
+        }
         const Color* scene = scene_.pixels().data() +
                              static_cast<std::size_t>(y) * static_cast<std::size_t>(scene_.width()) +
                              static_cast<std::size_t>(x0);

@@ -55,6 +55,18 @@ private:
     Box box_;
 };
 
+// Where a buffer sums its light. A kernel whose cells are pixels may sum straight
+// into the output image and shade it there (in_output: no cells of its own, no
+// copy); `apart`, it keeps cells of its own, row after row, and copies each lit
+// span into the output when it shades it. The column engine's blocks sum apart: a
+// block's part of a row of the output is not whole cache lines, and with two
+// threads writing interleaved parts of every row the lines at the blocks' edges
+// (and the lines the other core's prefetchers take) passed between the cores
+// every time a light was added. On large.png (8 lights of 1e5) the two threads'
+// adding took 1,468 us together against 1,268 us on one thread, and 1,252 us
+// summing apart (a loop of renders, AMD EPYC, 2 vCPUs, 2026-12-22).
+enum class Summing : std::uint8_t { in_output, apart };
+
 // A LightBuffer of `Cell`s; `Cell` must offer saturating_add(Cell, Cell), which
 // must be commutative and associative so that the order in which lights are added
 // never matters.
@@ -69,7 +81,8 @@ public:
           cells_(static_cast<std::size_t>(std::max<std::int64_t>(box.area(), 0))),
           origin_(cells_.data()),
           stride_(static_cast<std::size_t>(std::max(box.x1 - box.x0, 0))),
-          touched_(untouched(box)) {}
+          touched_(untouched(box)),
+          own_(true) {}
 
     // The cells of `box` inside `image`, whose rows are `image_width` cells long and
     // which must be zero in the box: the light is summed where it will be shaded.
@@ -79,7 +92,12 @@ public:
                               : image + static_cast<std::size_t>(box.y0) * static_cast<std::size_t>(image_width) +
                                     static_cast<std::size_t>(box.x0)),
           stride_(static_cast<std::size_t>(image_width)),
-          touched_(untouched(box)) {}
+          touched_(untouched(box)),
+          own_(false) {}
+
+    // Whether the cells are the buffer's own (first constructor) rather than an
+    // image's (second).
+    bool own_cells() const { return own_; }
 
     Cell& at(int x, int y) { return origin_[index(x, y)]; }
     const Cell& at(int x, int y) const { return origin_[index(x, y)]; }
@@ -116,6 +134,7 @@ private:
     Cell* origin_;             // cell (box.x0, box.y0)
     std::size_t stride_;       // cells from one row to the next
     std::vector<Span> touched_;  // by row
+    bool own_;
 };
 
 // Work for one light that does not depend on the region being lit (its visibility
@@ -135,9 +154,9 @@ public:
     virtual ~Kernel() = default;
 
     // A zeroed buffer covering `box`, to be shaded into `out` (whose pixels in `box`
-    // are black): a kernel whose cells are pixels may sum into `out` itself and
-    // shade it in place.
-    virtual std::unique_ptr<LightBuffer> make_buffer(Box box, Image& out) const = 0;
+    // are black): with Summing::in_output, a kernel whose cells are pixels may sum
+    // into `out` itself and shade it in place.
+    virtual std::unique_ptr<LightBuffer> make_buffer(Box box, Image& out, Summing summing) const = 0;
     // The pixels `light` can affect (its reach, or the whole image when not pruning).
     virtual Box reach(const PreparedLight& light) const = 0;
     // Adds what `light` gives to the pixels of `region` (inside buf's box) into buf.
@@ -185,9 +204,9 @@ public:
     ~LightKernel() override;
 
     // Course shading sums into `out`'s pixels (a pixel's 8-bit light and its colour
-    // are both three bytes) and shades them in place; precise shading has a buffer
-    // of its own.
-    std::unique_ptr<LightBuffer> make_buffer(Box box, Image& out) const override;
+    // are both three bytes) and shades them in place, or apart into 8-bit cells of
+    // its own; precise shading always has a buffer of its own.
+    std::unique_ptr<LightBuffer> make_buffer(Box box, Image& out, Summing summing) const override;
     Box reach(const PreparedLight& light) const override;
     void light(const PreparedLight& light, Box region, LightBuffer& buf, RenderStats& stats) const override;
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats& stats) const override;

@@ -4,14 +4,14 @@
 // band of rows at a time. A band is lit by one thread: the piece's own, or, in a
 // block's last pass, whichever thread claimed it (a thread whose block is done
 // helps one that is behind), so no lock guards the pixels.
-// A piece's buffer is the kernel's (Kernel::make_buffer): under course shading
-// the piece's own columns of the output image, so two threads share at most the
-// cache line where two pieces meet in each row; under precise shading a buffer of
-// its own. All are made by the calling thread before the threads start, so in
-// chunk mode they cover the whole reach at once: buffers allocated in the threads
-// came from per-thread malloc arenas, which hand their pages back between renders,
-// so every render faulted them in again (large_dense.png, 2 threads: 48 more page
-// faults per render than with 1).
+// A piece's buffer is the kernel's (Kernel::make_buffer), made and zeroed by the
+// thread that takes the piece. With more than one thread it sums apart from the
+// output (Summing::apart; the output's rows interleave the pieces' columns, and
+// lines passed between the cores), in a block of the zeroed-array cache
+// (zeroed_array.hpp); on one thread it sums into the output itself. Made in the
+// threads and apart, large.png (8 lights of 1e5) went 1.65x -> 2.00x on two
+// threads, large_dense.png 1.04x -> 1.24x (timing, paired repetitions, AMD EPYC, 2
+// vCPUs, 2026-12-22).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -61,8 +61,8 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
         const Range r = piece(p);
         return Box{static_cast<int>(r.begin), 0, static_cast<int>(r.end), job.image.y1}.intersect(reached);
     };
-    std::vector<std::unique_ptr<LightBuffer>> buffers(piece_count);
-    for (std::size_t p = 0; p < piece_count; ++p) buffers[p] = job.kernel.make_buffer(piece_box(p), out);
+    std::vector<std::unique_ptr<LightBuffer>> buffers(piece_count);  // made by the thread that takes the piece
+    const Summing summing = threads > 1 ? Summing::apart : Summing::in_output;
     // Each light's region-independent setup (its sweep's mask) is built once, by the
     // first block that needs it, and shared: block t visits the lights starting
     // at its own offset, so the blocks sweep different lights at the same time.
@@ -196,6 +196,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
         for (std::size_t p = take(); p < piece_count; p = take()) {
             lighting[t] = piece(p);
             const Box columns = piece_box(p);
+            buffers[p] = job.kernel.make_buffer(columns, out, summing);
             // Every light once, from this thread's offset.
             std::vector<std::size_t> left;
             for (std::size_t k = 0; k < count; ++k) {

@@ -61,7 +61,7 @@ Image run_parallel_lights(const RenderJob& job, RenderStats& stats) {
     const std::vector<Box> boxes = reaches(job);
     const Box all = reached_box(boxes);
     Image out(job.image.x1, job.image.y1);
-    const auto shared = job.kernel.make_buffer(all, out);
+    const auto shared = job.kernel.make_buffer(all, out, Summing::in_output);
     const int height = all.y1 - all.y0;
     const int band_rows = std::clamp(height / (kBandsPerThread * static_cast<int>(std::max<std::size_t>(threads, 1))),
                                      kMinBandRows, kMaxBandRows);

@@ -11,7 +11,7 @@ Image run_sequential(const RenderJob& job, RenderStats& stats) {
     if (job.prepare) job.prepare();
     const std::vector<Box> boxes = reaches(job);
     Image out(job.image.x1, job.image.y1);
-    const auto buffer = job.kernel.make_buffer(reached_box(boxes), out);
+    const auto buffer = job.kernel.make_buffer(reached_box(boxes), out, Summing::in_output);
     // Progress: each light one piece, the shading pass the last.
     const double pieces = static_cast<double>(job.lights.size() + 1);
     double done = 0;

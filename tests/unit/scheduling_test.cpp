@@ -66,10 +66,17 @@ public:
           built_(lights.size(), 0),
           released_(lights.size(), 0) {}
 
-    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override {
+    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&, detail::Summing summing) const override {
+        std::lock_guard<std::mutex> lock(mutex_);
+        summings_.push_back(summing);
         return std::make_unique<CountBuffer>(box);
     }
     Box reach(const PreparedLight& light) const override { return reaches_[index(light)]; }
+    // How each buffer asked for was to sum, in the order asked.
+    std::vector<detail::Summing> summings() const {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return summings_;
+    }
 
     std::unique_ptr<const LightSetup> plan(const PreparedLight& light, RenderStats&) const override {
         const std::size_t i = index(light);
@@ -196,6 +203,7 @@ private:
     mutable std::vector<int> built_, released_;
     mutable int calls_without_plan_ = 0;
     mutable std::vector<std::string> errors_;
+    mutable std::vector<detail::Summing> summings_;
 };
 
 RecordingSetup::~RecordingSetup() { kernel.released(index); }
@@ -274,6 +282,17 @@ TEST(Scheduling, RecordingKernelSeesEveryPieceOnceEveryPlanOnceEveryPixelShadedO
                     if (engine == Engine::columns) {
                         EXPECT_EQ(stats.column_pieces, chunk > 0 ? items : started) << what;
                     }
+                    // Threads writing the columns of a row each keep their own cells
+                    // (kernel.hpp, Summing); one thread, or the light engine's bands
+                    // of whole rows, sum into the output.
+                    const std::vector<detail::Summing> summings = kernel.summings();
+                    const std::size_t buffers =
+                        engine != Engine::columns ? 1 : static_cast<std::size_t>(stats.column_pieces);
+                    EXPECT_EQ(summings.size(), buffers) << what << ": buffers made";
+                    const bool apart = engine == Engine::columns && started > 1;
+                    for (const detail::Summing summing : summings) {
+                        EXPECT_EQ(summing, apart ? detail::Summing::apart : detail::Summing::in_output) << what;
+                    }
                     if (::testing::Test::HasFatalFailure()) return;
                 }
             }
@@ -349,7 +368,7 @@ public:
         ~Plan() override { released = true; }
         std::atomic<bool>& released;
     };
-    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override {
+    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&, detail::Summing) const override {
         return std::make_unique<CountBuffer>(box);
     }
     Box reach(const PreparedLight&) const override { return {.x0 = 0, .y0 = 0, .x1 = kColumns, .y1 = kRows}; }
@@ -445,7 +464,7 @@ public:
         explicit Plan(std::size_t i) : index(i) {}
         std::size_t index;
     };
-    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&) const override {
+    std::unique_ptr<LightBuffer> make_buffer(Box box, Image&, detail::Summing) const override {
         return std::make_unique<CountBuffer>(box);
     }
     Box reach(const PreparedLight&) const override { return {.x0 = 0, .y0 = 0, .x1 = kColumns, .y1 = kRows}; }
