@@ -60,7 +60,7 @@ void ObstacleMap::build_part(std::size_t part) {
     bool found = false;
     for_each_covered_run(areas_, band, [&](Box run) { found = mark_solid(*scene_, run) || found; });
     if (found) {
-        any_.store(true, std::memory_order_relaxed);
+        if (!any_.load(std::memory_order_relaxed)) any_.store(true, std::memory_order_relaxed);
         build_columns(part);
     }
 }

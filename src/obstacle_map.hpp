@@ -124,10 +124,16 @@ private:
 
     const Image* scene_ = nullptr;  // while building
     std::vector<Box> areas_;        // where the bits hold (within the image)
-    std::atomic<std::size_t> next_part_{0}, parts_built_{0};
-    std::atomic<bool> any_{false};  // some cell is solid
+    // Each on a cache line of its own: a thread that has built its parts polls
+    // parts_built_ while the others take and count theirs. Sharing one line, the
+    // two threads' parts of large.png took 2.9-3.6 us each against 2.1 on one
+    // thread, and the map 12.3 us against 13.7; apart, 2.6-3.0 and 10.7 (a loop,
+    // AMD EPYC, 2 vCPUs, 2026-12-22).
+    alignas(64) std::atomic<std::size_t> next_part_{0};
+    alignas(64) std::atomic<std::size_t> parts_built_{0};
+    alignas(64) std::atomic<bool> any_{false};  // some cell is solid
     // Zeroed storage (zeroed_array.hpp): with active boxes only their pages are written.
-    std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
+    alignas(64) std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
     ZeroedArray<std::uint64_t> row_bits_;  // bit x & 63 of word y * row_words + x / 64: (x, y) is solid
     // Bit y & 63 of word (y / 64) * width + x: (x, y) is solid. Band-major (a
     // band's words for every column together, a column's at a stride of width), so
