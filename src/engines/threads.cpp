@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cerrno>
+#include <cstdint>
 #include <exception>
 #include <memory>
 #include <new>
@@ -61,6 +62,7 @@ struct Call {
     // caller spins (the caller then takes g_mutex before the Call goes away).
     std::atomic<std::size_t> running{0};
     bool spin = true;                                // spins(the call's thread count)
+    int caller_cpu = -1;                             // where the caller was when it handed out the shares
     bool waiting = false;                            // the caller sleeps on `done`; guarded by g_mutex
     pthread_cond_t done = PTHREAD_COND_INITIALIZER;  // signalled, under g_mutex, when running reaches 0
 
@@ -78,6 +80,8 @@ constinit bool g_closed = false;  // set at exit: workers are joined instead of 
 // copied, so they are never joined or freed (destroying a condition variable the
 // parent's thread waited on may block); kept reachable for leak checkers.
 constinit Worker* g_lost_in_fork = nullptr;
+// Workers moved off their caller's CPU (move_off), for pool_moves().
+constinit std::atomic<std::uint64_t> g_moves{0};
 
 // The worker's next call, or nullptr when it is to quit: spins a while, then
 // sleeps until a call, quit or warm comes (warm: spin again).
@@ -100,10 +104,37 @@ Call* next_call(Worker& self) {
     return self.call.load(std::memory_order_acquire);
 }
 
+// Moves the calling thread off `cpu` when it may run elsewhere: sets its affinity
+// to the others for a moment (Linux moves a thread that leaves its own CPU's set
+// at once) and gives it back. Returns whether it moved.
+//
+// Why: a worker is started on its creator's CPU, and Linux may wake one there, and
+// a spinning worker and its caller on one CPU share it for milliseconds before the
+// balancer moves one of them. Building the obstacle map of large.png on two
+// threads, 256 calls in a row of 400 found both shares on one CPU, at 120 us a
+// build against 14 us on one thread (a loop, AMD EPYC, 2 vCPUs, 2026-12-22).
+bool move_off(int cpu) {
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    if (cpu < 0 || cpu >= CPU_SETSIZE || sched_getaffinity(0, sizeof allowed, &allowed) != 0 ||
+        !CPU_ISSET(cpu, &allowed) || CPU_COUNT(&allowed) < 2) {
+        return false;
+    }
+    cpu_set_t others = allowed;
+    CPU_CLR(cpu, &others);
+    const bool moved = sched_setaffinity(0, sizeof others, &others) == 0;
+    sched_setaffinity(0, sizeof allowed, &allowed);  // free to move again; it stays where it is now
+    return moved;
+}
+
 void* worker_main(void* arg) {
     Worker& self = *static_cast<Worker*>(arg);
     while (Call* call = next_call(self)) {
         const std::size_t i = self.index;
+        // A call of no more threads than cores has a core for each: not the caller's.
+        if (call->spin && sched_getcpu() == call->caller_cpu && move_off(call->caller_cpu)) {
+            g_moves.fetch_add(1, std::memory_order_relaxed);
+        }
         try {
             call->work(i);
         } catch (...) {
@@ -267,6 +298,8 @@ void warm_pooled_threads(std::size_t count) {
     pthread_mutex_unlock(&g_mutex);
 }
 
+std::uint64_t pool_moves() { return g_moves.load(std::memory_order_relaxed); }
+
 std::size_t release_pooled_threads_for_testing() {
     pthread_mutex_lock(&g_mutex);
     const std::size_t n = g_parked_count;
@@ -334,7 +367,7 @@ void run_on_threads(std::size_t count, const std::function<void(std::size_t)>& w
             errors[0] = std::current_exception();
         }
     } else {
-        Call call{.work = work, .errors = errors, .running = {}, .spin = spins(count)};
+        Call call{.work = work, .errors = errors, .running = {}, .spin = spins(count), .caller_cpu = sched_getcpu()};
         pthread_mutex_lock(&g_mutex);
         call.running.store(crew.size(), std::memory_order_relaxed);
         for (std::size_t k = 0; k < crew.size(); ++k) {

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>  // std::try_to_lock_t
@@ -72,6 +73,11 @@ std::size_t parked_thread_limit();
 // more threads than this: with more, the spinner takes a core from a thread with
 // work (see warm_pooled_threads).
 std::size_t core_count();
+
+// How many times, since the program started, a worker found itself on its
+// caller's CPU at the start of a call of no more threads than cores and moved to
+// another (threads.cpp, move_off). For tests.
+std::uint64_t pool_moves();
 
 // Test hook: joins the workers parked now (those busy in a call are left alone)
 // and returns how many, so that the next call starts its workers afresh through

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <pthread.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -216,6 +218,43 @@ TEST(RunOnThreads, WorkersAreReusedAcrossCalls) {
     EXPECT_EQ(live_workers(), 0);
     threads_of(count);
     EXPECT_EQ(g_calls.load(), static_cast<int>(2 * (count - 1)));
+}
+
+TEST(RunOnThreads, AWorkerOnItsCallersCpuMovesToAnother) {
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
+    if (CPU_COUNT(&allowed) < 2 || core_count() < 2) GTEST_SKIP() << "needs two CPUs";
+    int home = 0;
+    while (!CPU_ISSET(home, &allowed)) ++home;
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(home, &one);
+    // The caller keeps to one CPU. In each round the first call puts its worker on
+    // that CPU too (the worker pins itself there, then lets itself run anywhere
+    // again, and stays until something moves it); the second call must find it on
+    // another CPU, moved by the pool as the call began.
+    ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+    struct Restore {
+        cpu_set_t mask;
+        ~Restore() { sched_setaffinity(0, sizeof mask, &mask); }
+    } restore{.mask = allowed};
+    const std::uint64_t moves_before = pool_moves();
+    constexpr int kRounds = 20;
+    int elsewhere = 0;
+    for (int round = 0; round < kRounds; ++round) {
+        run_on_threads(2, [&](std::size_t i) {
+            if (i == 0) return;
+            sched_setaffinity(0, sizeof one, &one);
+            sched_setaffinity(0, sizeof allowed, &allowed);
+        });
+        int cpus[2] = {-1, -1};
+        run_on_threads(2, [&](std::size_t i) { cpus[i] = sched_getcpu(); });
+        EXPECT_EQ(cpus[0], home) << "round " << round << ": the caller";
+        elsewhere += cpus[1] != home;
+    }
+    EXPECT_EQ(elsewhere, kRounds) << "rounds whose worker ran on another CPU than its caller";
+    EXPECT_GE(pool_moves() - moves_before, static_cast<std::uint64_t>(kRounds)) << "moves counted";
 }
 
 TEST(RunOnThreads, MoreWorkersThanTheParkedLimitAreJoinedBeforeTheCallReturns) {
