@@ -1,9 +1,11 @@
 // Column-parallel: each thread takes a contiguous block of columns (or, with
 // column_chunk > 0, chunks of that many columns, one at a time, as it finishes the
-// last), lights it from every light into that piece's buffer and shades it, a
-// band of rows at a time. A band is lit by one thread: the piece's own, or, in a
-// block's last pass, whichever thread claimed it (a thread whose block is done
-// helps one that is behind), so no lock guards the pixels.
+// last) and lights it from every light into that piece's buffer, a band of rows at
+// a time. A band is lit by one thread: the piece's own, or, in a block's last
+// pass, whichever thread claimed it (a thread whose block is done helps one that
+// is behind), so no lock guards the pixels. A band of rows is shaded, across every
+// piece, by the thread that lights the last piece's last lights in it, so that
+// each row of the output is written by one thread.
 // A piece's buffer is the kernel's (Kernel::make_buffer), made and zeroed by the
 // thread that takes the piece. With more than one thread it sums apart from the
 // output (Summing::apart; the output's rows interleave the pieces' columns, and
@@ -146,12 +148,35 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                (chunk > 0 ? "chunk of " : "") + index_range("column", "columns", lighting[t].begin, lighting[t].end) +
                ")";
     };
-    // A piece is lit in bands of rows of about kBandPixels pixels.
+    // A piece is lit in bands of rows of about kBandPixels pixels; every piece
+    // that meets the reach spans its rows, so band k is the same rows in each.
     const int band_rows = [&] {
         const Box first = piece_box(0);
         const int columns = std::max(first.x1 - first.x0, 1);
         return std::clamp(kBandPixels / columns, kMinBandRows, kMaxBandRows);
     }();
+    const int row_bands = reached.empty() ? 0 : (reached.y1 - reached.y0 + band_rows - 1) / band_rows;
+    const auto band_of = [&](std::size_t p, int k) {
+        const Box columns = piece_box(p);
+        const int y0 = columns.y0 + k * band_rows;
+        return Box{.x0 = columns.x0, .y0 = y0, .x1 = columns.x1, .y1 = std::min(columns.y1, y0 + band_rows)};
+    };
+    // Band k of the output is shaded, every piece's part of it, by the thread that
+    // lights the last lights of the last piece in it: the rows are then written by
+    // one thread, whole. Shading each piece's part as it was done, two threads wrote
+    // interleaved parts of every row, and the lines passed between the cores: on
+    // large_dense.png (8 lights of 1e5, 2 threads) a band of the right block took
+    // 3-5 us to shade, against 2 us for all of a band's rows on one thread (a loop
+    // with timestamps, AMD EPYC, 2 vCPUs, 2026-12-22).
+    std::size_t shaded_pieces = 0;  // the pieces that meet the reach
+    for (std::size_t p = 0; p < piece_count; ++p) shaded_pieces += piece_box(p).empty() ? 0 : 1;
+    std::vector<std::atomic<std::size_t>> pieces_lit(static_cast<std::size_t>(row_bands));  // by band
+    const auto band_lit = [&](int k) {
+        if (pieces_lit[static_cast<std::size_t>(k)].fetch_add(1, std::memory_order_acq_rel) + 1 < shaded_pieces) return;
+        for (std::size_t q = 0; q < piece_count; ++q) {
+            if (!piece_box(q).empty()) shade_reached(job, *buffers[q], boxes, band_of(q, k), out);
+        }
+    };
     // Progress: each light over a block or chunk, and its shading, one piece.
     ProgressCounter progress(job.progress, piece_count * (count + 1));
     run_on_threads(threads, [&](std::size_t t) {
@@ -168,18 +193,17 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
             return std::min(piece_count, next_chunk.fetch_add(1));
         };
         // Band k of piece p's bands, taken from `start`: every light of `lights` in
-        // it, then shaded when `shade`.
+        // it, and when they are the piece's last, band_lit.
         const auto light_band = [&](std::size_t p, int k, int bands, int start, const std::vector<std::size_t>& lights,
-                                    const std::vector<const LightSetup*>& plans, bool shade) {
-            const Box columns = piece_box(p);
-            const int y0 = columns.y0 + ((start + k) % bands) * band_rows;
-            const Box band{.x0 = columns.x0, .y0 = y0, .x1 = columns.x1, .y1 = std::min(columns.y1, y0 + band_rows)};
+                                    const std::vector<const LightSetup*>& plans, bool last) {
+            const int index = (start + k) % bands;
+            const Box band = band_of(p, index);
             for (const std::size_t i : lights) {
                 if (!boxes[i].intersect(band).empty()) {
                     job.kernel.light(job.lights[i], plans[i], band, *buffers[p], per_thread[t]);
                 }
             }
-            if (shade) shade_reached(job, *buffers[p], boxes, band, out);
+            if (last) band_lit(index);
         };
         // Lights band k of p's last pass, then every band after it that is left to
         // hand out.
@@ -207,7 +231,9 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     left.push_back(i);
                 }
             }
-            if (left.empty()) shade_reached(job, *buffers[p], boxes, columns, out);  // nothing reaches it: black
+            if (left.empty()) {  // nothing reaches it: black, as the output already is
+                for (int k = 0; !columns.empty() && k < row_bands; ++k) band_lit(k);
+            }
             for (std::size_t g = 0; g < left.size(); g += kLightsPerGroup) {
                 const std::vector<std::size_t> group(left.begin() + static_cast<std::ptrdiff_t>(g),
                                                      left.begin() + static_cast<std::ptrdiff_t>(
@@ -278,8 +304,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     pending = std::move(held);
                 }
             }
-            buffers[p].reset();  // its columns are shaded, and no other thread lights them now
-            ++taken[t];
+            ++taken[t];  // its buffer lives until the end: another thread may shade a band of it
             progress.advance();
         }
         // This thread's block is done: take bands of blocks in their last pass, the

@@ -111,6 +111,13 @@ public:
         const auto& counts = static_cast<const CountBuffer&>(buf);
         std::lock_guard<std::mutex> lock(mutex_);
         for (int y = region.y0; y < region.y1; ++y) {
+            // Each row of the output is written by one thread (the column engine
+            // shades a band of rows across its pieces; parallel_columns.cpp).
+            std::thread::id& by = row_shaded_by_[static_cast<std::size_t>(y)];
+            if (by == std::thread::id{}) by = std::this_thread::get_id();
+            if (by != std::this_thread::get_id()) {
+                errors_.push_back("row " + std::to_string(y) + " shaded by two threads");
+            }
             for (int x = region.x0; x < region.x1; ++x) {
                 ++shaded_[static_cast<std::size_t>(y * kWidth + x)];
                 const int want = lights_covering(x, y);
@@ -204,6 +211,7 @@ private:
     mutable int calls_without_plan_ = 0;
     mutable std::vector<std::string> errors_;
     mutable std::vector<detail::Summing> summings_;
+    mutable std::vector<std::thread::id> row_shaded_by_ = std::vector<std::thread::id>(kHeight);
 };
 
 RecordingSetup::~RecordingSetup() { kernel.released(index); }
@@ -356,8 +364,8 @@ TEST(Scheduling, LightEngineExceptionNamesTheThreadAndItsLights) {
 // ---- The column engine shares out the bands of a block that is behind -----------
 
 // Lights every region at once, except the left block's bands (x0 == 0), which take
-// 30 ms each on the thread that made the kernel (the caller, whose share is the left
-// block) and 100 ms on any other; logs which thread lit each band of the left
+// 100 ms each on the thread that made the kernel (the caller, whose share is the left
+// block) and 300 ms on any other; logs which thread lit each band of the left
 // block, and whether its plan was still alive when the band was done.
 class SlowLeftKernel final : public detail::Kernel {
 public:
@@ -385,7 +393,7 @@ public:
         }
         if (region.x0 != 0) return;
         const bool mine = std::this_thread::get_id() == maker_;
-        std::this_thread::sleep_for(std::chrono::milliseconds(mine ? 30 : 100));
+        std::this_thread::sleep_for(std::chrono::milliseconds(mine ? 100 : 300));
         const std::lock_guard<std::mutex> lock(mutex_);
         left_bands_.emplace(region.y0, std::this_thread::get_id());
         if (released_) released_while_lit_ = true;
@@ -421,9 +429,12 @@ TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
     // 256 x 512 on 2 threads: blocks of columns 0-127 and 128-255, each 4 bands of
     // 128 rows. The right block is done at once; its thread then takes bands of the
     // left block's last pass, so the left block's 4 bands are lit by both threads,
-    // each band once, and every pixel is lit and shaded once. The other thread's band takes 100 ms against 30 for each
-    // of the caller's: the caller runs out of bands first, and must keep the plan
-    // until that band is done.
+    // each band once, and every pixel is lit and shaded once. The other thread's
+    // band takes 300 ms against 100 for each of the caller's: the caller runs out
+    // of bands first, and must keep the plan until that band is done. (With bands
+    // of 30 and 100 ms, two loops of runs beside six busy loops on two cores each
+    // failed within five runs, the other thread too late to take any band; with
+    // these, 40 runs passed.)
     const std::vector<PreparedLight> lights(1);
     const SlowLeftKernel kernel;
     const detail::RenderJob job{.kernel = kernel,
