@@ -166,8 +166,10 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // one thread, whole. Shading each piece's part as it was done, two threads wrote
     // interleaved parts of every row, and the lines passed between the cores: on
     // large_dense.png (8 lights of 1e5, 2 threads) a band of the right block took
-    // 3-5 us to shade, against 2 us for all of a band's rows on one thread (a loop
-    // with timestamps, AMD EPYC, 2 vCPUs, 2026-12-22).
+    // 3-5 us to shade, against 1.6 us for all of a band's rows on one thread (a loop
+    // with timestamps). Two threads against one, paired repetitions of timing
+    // (AMD EPYC, 2 vCPUs, 2026-12-22): large.png 1.78x -> 1.83x, large_empty.png
+    // 1.92x -> 1.95x, large_dense.png 1.04x either way.
     std::size_t shaded_pieces = 0;  // the pieces that meet the reach
     for (std::size_t p = 0; p < piece_count; ++p) shaded_pieces += piece_box(p).empty() ? 0 : 1;
     std::vector<std::atomic<std::size_t>> pieces_lit(static_cast<std::size_t>(row_bands));  // by band
