@@ -58,8 +58,9 @@ private:
 // Where a buffer sums its light. A kernel whose cells are pixels may sum straight
 // into the output image and shade it there (in_output: no cells of its own, no
 // copy); `apart`, it keeps cells of its own, row after row, and copies each lit
-// span into the output when it shades it. The column engine's blocks sum apart: a
-// block's part of a row of the output is not whole cache lines, and with two
+// span into the output when it shades it. The column engine's pieces sum apart
+// when it runs more than one thread: a block's part of a row of the output is not
+// whole cache lines, and with two
 // threads writing interleaved parts of every row the lines at the blocks' edges
 // (and the lines the other core's prefetchers take) passed between the cores
 // every time a light was added. On large.png (8 lights of 1e5) the two threads'

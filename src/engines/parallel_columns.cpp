@@ -8,12 +8,11 @@
 // each row of the output is written by one thread.
 // A piece's buffer is the kernel's (Kernel::make_buffer), made and zeroed by the
 // thread that takes the piece. With more than one thread it sums apart from the
-// output (Summing::apart; the output's rows interleave the pieces' columns, and
-// lines passed between the cores), in a block of the zeroed-array cache
-// (zeroed_array.hpp); on one thread it sums into the output itself. Made in the
-// threads and apart, large.png (8 lights of 1e5) went 1.65x -> 2.00x on two
-// threads, large_dense.png 1.04x -> 1.24x (timing, paired repetitions, AMD EPYC, 2
-// vCPUs, 2026-12-22).
+// output (Summing::apart: the output's rows interleave the pieces' columns, and
+// lines passed between the cores); on one thread it sums into the output itself.
+// Made in the threads and apart, two threads went from 1.65x to 1.85x one thread
+// on large.png (8 lights of 1e5) in tools/benchmark (paired repetitions, AMD
+// EPYC, 2 vCPUs, 2026-12-22).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -112,26 +111,26 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     };
     const bool share_bands = chunk == 0 && threads > 1;
     std::vector<LastPass> last_passes(share_bands ? piece_count : 0);
-    // Blocks in their last group of lights whose thread has neither opened the last
-    // pass nor finished the block (or given it up to an exception): a thread whose
-    // block is done waits for them, since each is about to open a last pass to
-    // share. A block's last group is often lit in two passes, the second for the
-    // plans another thread was still building during the first, and only the second
-    // is shared: on large_dense.png (8 lights of 1e5, 2 threads) the thread whose
-    // block was done first left before the other opened it, idle for the last 10 of
-    // 54 us; waiting, it took 2 of the other block's 5 bands and the render took 52
-    // us (a loop of 400 renders, AMD EPYC, 2 vCPUs, 2026-12-22). A block still in an
-    // earlier group is not waited for (that could be most of a render), nor is any
-    // with more threads than cores (waiting would take a core from one with work).
+    // Blocks whose thread has neither opened the block's last pass nor finished the
+    // block (or given it up to an exception): a thread whose block is done waits for
+    // them, since each is to open a last pass to share. A block's last group is often
+    // lit in two passes, the second for the plans another thread was still building
+    // during the first, and only the second is shared: on large_dense.png (8 lights
+    // of 1e5, 2 threads) the thread whose block was done first left before the other
+    // opened it, idle for the last 10 of 54 us; waiting, it took 2 of the other
+    // block's 5 bands and the render took 52 us (a loop of 400 renders, AMD EPYC, 2
+    // vCPUs, 2026-12-22). Every block counts from the start: counted from the start
+    // of its last group, a block whose thread came late (a loaded machine) was not
+    // counted yet when the other thread, done, looked, and that thread left. No
+    // thread waits with more threads than cores (it would take a core from one with
+    // work).
     const bool wait_for_last_passes = share_bands && threads <= core_count();
-    std::atomic<std::size_t> closing{0};
-    // Counts a block in `closing` from its last group's start until its last pass
-    // opens or the group ends, however it ends, so that no thread waits for ever.
+    std::atomic<std::size_t> closing{wait_for_last_passes ? piece_count : 0};
+    // Takes a block out of `closing` once, when its last pass opens or however the
+    // block ends, so that no thread waits for ever.
     struct Closing {
         std::atomic<std::size_t>* closing;
-        explicit Closing(std::atomic<std::size_t>* c) : closing(c) {
-            if (closing) closing->fetch_add(1, std::memory_order_relaxed);
-        }
+        explicit Closing(std::atomic<std::size_t>* c) : closing(c) {}
         Closing(const Closing&) = delete;
         Closing& operator=(const Closing&) = delete;
         void opened() {
@@ -161,27 +160,38 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
         const int y0 = columns.y0 + k * band_rows;
         return Box{.x0 = columns.x0, .y0 = y0, .x1 = columns.x1, .y1 = std::min(columns.y1, y0 + band_rows)};
     };
-    // Band k of the output is shaded, every piece's part of it, by the thread that
-    // lights the last lights of the last piece in it: the rows are then written by
-    // one thread, whole. Shading each piece's part as it was done, two threads wrote
+    // In blocks, band k of the output is shaded, every block's part of it, by the
+    // thread that lights the last lights of the last block in it: the rows are then
+    // written by one thread, whole. (Chunks shade their own bands and free their
+    // buffers as they are done: chunks are many, and their buffers all alive at
+    // once would hold the whole reach.) Shading each piece's part as it was done, two threads wrote
     // interleaved parts of every row, and the lines passed between the cores: on
     // large_dense.png (8 lights of 1e5, 2 threads) a band of the right block took
     // 3-5 us to shade, against 1.6 us for all of a band's rows on one thread (a loop
     // with timestamps). Two threads against one, paired repetitions of timing
     // (AMD EPYC, 2 vCPUs, 2026-12-22): large.png 1.78x -> 1.83x, large_empty.png
     // 1.92x -> 1.95x, large_dense.png 1.04x either way.
+    const bool rows_together = chunk == 0;
     std::size_t shaded_pieces = 0;  // the pieces that meet the reach
     for (std::size_t p = 0; p < piece_count; ++p) shaded_pieces += piece_box(p).empty() ? 0 : 1;
-    std::vector<std::atomic<std::size_t>> pieces_lit(static_cast<std::size_t>(row_bands));  // by band
-    const auto band_lit = [&](int k) {
+    std::vector<std::atomic<std::size_t>> pieces_lit(rows_together ? static_cast<std::size_t>(row_bands) : 0);
+    // Band k of piece p has its last lights.
+    const auto band_lit = [&](std::size_t p, int k) {
+        if (!rows_together) {
+            shade_reached(job, *buffers[p], boxes, band_of(p, k), out);
+            return;
+        }
         if (pieces_lit[static_cast<std::size_t>(k)].fetch_add(1, std::memory_order_acq_rel) + 1 < shaded_pieces) return;
         for (std::size_t q = 0; q < piece_count; ++q) {
             if (!piece_box(q).empty()) shade_reached(job, *buffers[q], boxes, band_of(q, k), out);
         }
     };
-    // Progress: each light over a block or chunk, and its shading, one piece.
+    // Progress: each light over a block or chunk, and the block or chunk once lit, one piece.
     ProgressCounter progress(job.progress, piece_count * (count + 1));
     run_on_threads(threads, [&](std::size_t t) {
+        // This thread's block (the only piece it takes when blocks share bands), out
+        // of `closing` however the thread ends, from the start.
+        Closing closing_block(wait_for_last_passes ? &closing : nullptr);
         if (job.prepare) job.prepare();
         const std::size_t first = split(count, threads, t).begin;
         bool block_done = false;
@@ -205,7 +215,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     job.kernel.light(job.lights[i], plans[i], band, *buffers[p], per_thread[t]);
                 }
             }
-            if (last) band_lit(index);
+            if (last) band_lit(p, index);
         };
         // Lights band k of p's last pass, then every band after it that is left to
         // hand out.
@@ -234,7 +244,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                 }
             }
             if (left.empty()) {  // nothing reaches it: black, as the output already is
-                for (int k = 0; !columns.empty() && k < row_bands; ++k) band_lit(k);
+                for (int k = 0; !columns.empty() && k < row_bands; ++k) band_lit(p, k);
             }
             for (std::size_t g = 0; g < left.size(); g += kLightsPerGroup) {
                 const std::vector<std::size_t> group(left.begin() + static_cast<std::ptrdiff_t>(g),
@@ -247,7 +257,6 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                 // what it has instead of waiting. Only when none is free does it
                 // wait, for the first.
                 const bool last_group = g + kLightsPerGroup >= left.size();
-                Closing closing_group(last_group && wait_for_last_passes ? &closing : nullptr);
                 std::vector<const LightSetup*> plans(count, nullptr);
                 std::vector<std::size_t> pending = group;
                 while (!pending.empty()) {
@@ -274,7 +283,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                         held.erase(held.begin());
                     }
                     // Band by band, every light of the pass in each; after the last
-                    // pass each band is shaded at once. Thread t starts at band
+                    // pass each band goes to band_lit. Thread t starts at band
                     // t / threads of the way down and wraps around, so that threads on
                     // neighbouring blocks are on different rows: where two blocks meet,
                     // a row's pixels share a cache line, and two threads adding to it
@@ -292,7 +301,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                         last.lights = ready, last.plans = plans;
                         last.next.store(1, std::memory_order_relaxed);  // the first band is this thread's
                         last.open.store(true, std::memory_order_release);
-                        closing_group.opened();
+                        closing_block.opened();
                         take_bands(p, 0);
                         spin_until([&] { return last.done.load(std::memory_order_acquire) >= bands; });
                     } else {
@@ -306,12 +315,14 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     pending = std::move(held);
                 }
             }
-            ++taken[t];  // its buffer lives until the end: another thread may shade a band of it
+            if (!rows_together) buffers[p].reset();  // in blocks, another thread may yet shade a band of it
+            ++taken[t];
             progress.advance();
         }
         // This thread's block is done: take bands of blocks in their last pass, the
         // one with the most left first, until no block is about to open one and
         // none has a band left.
+        closing_block.opened();  // its own, if it did not open one (no light reached it, say)
         if (!share_bands) return;
         const auto most_left = [&] {
             std::size_t best = piece_count;

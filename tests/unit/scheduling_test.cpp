@@ -58,9 +58,12 @@ struct RecordingSetup final : LightSetup {
 
 class RecordingKernel : public detail::Kernel {
 public:
-    RecordingKernel(const std::vector<PreparedLight>& lights, std::vector<Box> reaches)
+    // rows_by_one_thread: check that each row of the output is shaded by one thread
+    // (every engine but the column engine's chunks).
+    RecordingKernel(const std::vector<PreparedLight>& lights, std::vector<Box> reaches, bool rows_by_one_thread = true)
         : lights_(lights),
           reaches_(std::move(reaches)),
+          rows_by_one_thread_(rows_by_one_thread),
           lit_(lights.size() * kWidth * kHeight, 0),
           shaded_(kWidth * kHeight, 0),
           built_(lights.size(), 0),
@@ -112,10 +115,10 @@ public:
         std::lock_guard<std::mutex> lock(mutex_);
         for (int y = region.y0; y < region.y1; ++y) {
             // Each row of the output is written by one thread (the column engine
-            // shades a band of rows across its pieces; parallel_columns.cpp).
+            // shades a band of rows across its blocks; parallel_columns.cpp).
             std::thread::id& by = row_shaded_by_[static_cast<std::size_t>(y)];
             if (by == std::thread::id{}) by = std::this_thread::get_id();
-            if (by != std::this_thread::get_id()) {
+            if (rows_by_one_thread_ && by != std::this_thread::get_id()) {
                 errors_.push_back("row " + std::to_string(y) + " shaded by two threads");
             }
             for (int x = region.x0; x < region.x1; ++x) {
@@ -204,6 +207,7 @@ private:
 
     const std::vector<PreparedLight>& lights_;
     std::vector<Box> reaches_;
+    bool rows_by_one_thread_;
     mutable std::mutex mutex_;
     mutable std::vector<int> lit_;  // light() calls covering (light, pixel)
     mutable std::vector<int> shaded_;
@@ -269,7 +273,8 @@ TEST(Scheduling, RecordingKernelSeesEveryPieceOnceEveryPlanOnceEveryPixelShadedO
                     const std::string what = std::string(engine_name(engine)) + ", " + std::to_string(n) +
                                              " lights, " + std::to_string(threads) + " threads, chunk " +
                                              std::to_string(chunk);
-                    const RecordingKernel kernel(lights.prepared, lights.reaches);
+                    const RecordingKernel kernel(lights.prepared, lights.reaches,
+                                                 engine != Engine::columns || chunk == 0);
                     const detail::RenderJob job{.kernel = kernel,
                                                 .image = {0, 0, kWidth, kHeight},
                                                 .lights = lights.prepared,
