@@ -369,8 +369,8 @@ TEST(Scheduling, LightEngineExceptionNamesTheThreadAndItsLights) {
 // ---- The column engine shares out the bands of a block that is behind -----------
 
 // Lights every region at once, except the left block's bands (x0 == 0), which take
-// 100 ms each on the thread that made the kernel (the caller, whose share is the left
-// block) and 300 ms on any other; logs which thread lit each band of the left
+// 50 ms each on the thread that made the kernel (the caller, whose share is the left
+// block) and 250 ms on any other; logs which thread lit each band of the left
 // block, and whether its plan was still alive when the band was done.
 class SlowLeftKernel final : public detail::Kernel {
 public:
@@ -398,7 +398,7 @@ public:
         }
         if (region.x0 != 0) return;
         const bool mine = std::this_thread::get_id() == maker_;
-        std::this_thread::sleep_for(std::chrono::milliseconds(mine ? 100 : 300));
+        std::this_thread::sleep_for(std::chrono::milliseconds(mine ? 50 : 250));
         const std::lock_guard<std::mutex> lock(mutex_);
         left_bands_.emplace(region.y0, std::this_thread::get_id());
         if (released_) released_while_lit_ = true;
@@ -435,11 +435,8 @@ TEST(Scheduling, ColumnsEngineSharesTheBandsOfABlockThatIsBehind) {
     // 128 rows. The right block is done at once; its thread then takes bands of the
     // left block's last pass, so the left block's 4 bands are lit by both threads,
     // each band once, and every pixel is lit and shaded once. The other thread's
-    // band takes 300 ms against 100 for each of the caller's: the caller runs out
-    // of bands first, and must keep the plan until that band is done. (With bands
-    // of 30 and 100 ms, two loops of runs beside six busy loops on two cores each
-    // failed within five runs, the other thread too late to take any band; with
-    // these, 40 runs passed.)
+    // band takes 250 ms against 50 for each of the caller's: the caller has lit its
+    // three bands 100 ms before that band is done, and must keep the plan until then.
     const std::vector<PreparedLight> lights(1);
     const SlowLeftKernel kernel;
     const detail::RenderJob job{.kernel = kernel,
