@@ -60,10 +60,9 @@ private:
 // copy); `apart`, it keeps cells of its own, row after row, and copies each lit
 // span into the output when it shades it. The column engine's pieces sum apart
 // when it runs more than one thread: a block's part of a row of the output is not
-// whole cache lines, and with two
-// threads writing interleaved parts of every row the lines at the blocks' edges
-// (and the lines the other core's prefetchers take) passed between the cores
-// every time a light was added. On large.png (8 lights of 1e5) the two threads'
+// whole cache lines, and with two threads writing interleaved parts of every row
+// the lines at the blocks' edges (and the lines the other core's prefetchers take)
+// passed between the cores every time a light was added. On large.png (8 lights of 1e5) the two threads'
 // adding took 1,468 us together against 1,268 us on one thread, and 1,252 us
 // summing apart (a loop of renders, AMD EPYC, 2 vCPUs, 2026-12-22).
 enum class Summing : std::uint8_t { in_output, apart };

@@ -133,7 +133,8 @@ private:
     alignas(64) std::atomic<std::size_t> parts_built_{0};
     alignas(64) std::atomic<bool> any_{false};  // some cell is solid
     // Zeroed storage (zeroed_array.hpp): with active boxes only their pages are written.
-    alignas(64) std::size_t row_words_ = 0, column_words_ = 0;  // words per row, per column
+    alignas(64) std::size_t row_words_ = 0;  // words per row (on a line apart from any_)
+    std::size_t column_words_ = 0;          // words per column
     ZeroedArray<std::uint64_t> row_bits_;  // bit x & 63 of word y * row_words + x / 64: (x, y) is solid
     // Bit y & 63 of word (y / 64) * width + x: (x, y) is solid. Band-major (a
     // band's words for every column together, a column's at a stride of width), so

@@ -164,8 +164,9 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // thread that lights the last lights of the last block in it: the rows are then
     // written by one thread, whole. (Chunks shade their own bands and free their
     // buffers as they are done: chunks are many, and their buffers all alive at
-    // once would hold the whole reach.) Shading each piece's part as it was done, two threads wrote
-    // interleaved parts of every row, and the lines passed between the cores: on
+    // once would hold the whole reach.) Shading each piece's part as it was done,
+    // two threads wrote interleaved parts of every row, and the lines passed
+    // between the cores: on
     // large_dense.png (8 lights of 1e5, 2 threads) a band of the right block took
     // 3-5 us to shade, against 1.6 us for all of a band's rows on one thread (a loop
     // with timestamps). Two threads against one, paired repetitions of timing
@@ -293,7 +294,7 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
                     // to bottom, and 1.82x starting apart (timing, 2026-12-17, AMD
                     // EPYC, 2 vCPUs).
                     const bool shade = last_group && held.empty();
-                    const int bands = (columns.y1 - columns.y0 + band_rows - 1) / band_rows;
+                    const int bands = row_bands;  // the piece meets the reach: it spans its rows
                     const int start = static_cast<int>(static_cast<std::size_t>(bands) * t / threads);
                     if (shade && share_bands) {
                         LastPass& last = last_passes[p];
