@@ -55,11 +55,6 @@ public:
             while (d2 > last_[i_]) ++i_;
             return color_[i_];
         }
-        // As at(), for a d2 no larger than the previous read's.
-        Color down(std::int64_t d2) {
-            while (i_ > 0 && d2 <= last_[i_ - 1]) --i_;
-            return color_[i_];
-        }
 
     private:
         const std::int64_t* last_;

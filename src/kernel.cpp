@@ -404,20 +404,29 @@ void add_runs(const Mask& lit, const KernelPlan& plan, const Light& light, Box b
     const std::int64_t max_d2 = plan.scope.max_d2;
     std::vector<Color>& line = line_of(static_cast<std::size_t>(box.x1 - box.x0));
     if (plan.steps) {
-        // Along a row d^2 falls towards the light's column and rises after it, so
-        // the steps' cursor only ever moves one way in each half.
-        FalloffSteps::Cursor cursor(*plan.steps);
+        // Each side of the light's column is read outwards from the pixel nearest
+        // the light, so that d^2 only rises along it and the cursor moves only up.
+        // Read left to right, with the cursor moving down towards the light, a
+        // white light of 1e5 on large_empty.png took 230-250 us, against 196-215
+        // outwards (one-light renders, AMD EPYC, 2026-12-22). `near` follows each
+        // side's first pixel, whose d^2 differs little from one run to the next.
+        FalloffSteps::Cursor near(*plan.steps);
         accumulate_runs(lit, box, from, max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
             const std::int64_t dy = y - from.y;
             Color* out = line.data() - a;  // out[x] is pixel x
             const int mid = std::clamp(from.x, a, b);
-            std::int64_t dx = a - from.x, d2 = dx * dx + dy * dy;
-            // The cursor is left where the last run ended: the first read of each
-            // half may move it either way.
-            if (a < mid) cursor.at(d2);
-            for (int x = a; x < mid; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.down(d2);
-            if (mid < b) cursor.at(d2);
-            for (int x = mid; x < b; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
+            if (a < mid) {  // right to left from mid - 1
+                std::int64_t dx = from.x - (mid - 1), d2 = dx * dx + dy * dy;
+                near.at(d2);
+                FalloffSteps::Cursor cursor = near;
+                for (int x = mid - 1; x >= a; --x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
+            }
+            if (mid < b) {  // left to right from mid
+                std::int64_t dx = mid - from.x, d2 = dx * dx + dy * dy;
+                near.at(d2);
+                FalloffSteps::Cursor cursor = near;
+                for (int x = mid; x < b; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
+            }
             add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
         });
     } else if (!plan.by_d2.empty()) {
