@@ -91,6 +91,32 @@ FalloffSteps::FalloffSteps(Color color, double strength, std::int64_t max_d2) {
     for (const std::int64_t d2 : last_) color_.push_back(contribution(color, falloff(d2, strength)));
     last_.push_back(std::numeric_limits<std::int64_t>::max());
     color_.push_back(kBlack);
+    // Buckets of d^2 a small part of the narrowest steps: those of the brightest
+    // levels, where the channels together drop a level every strength / levels of
+    // d^2. Then few buckets hold the end of a step, and few pixels need the search
+    // on from the bucket's step: that search is a branch the CPU mispredicts. At
+    // most kMostBuckets of them (64 KB).
+    constexpr std::int64_t kMostBuckets = std::int64_t{1} << 15;
+    constexpr double kBucketsPerStep = 64;
+    const std::int64_t top = std::max<std::int64_t>(max_d2, 0);
+    const double width = strength / (kBucketsPerStep * static_cast<double>(std::max<std::int64_t>(levels(color), 1)));
+    while (shift_ < 62 && static_cast<double>(std::int64_t{2} << shift_) <= width) ++shift_;
+    while ((top >> shift_) >= kMostBuckets) ++shift_;
+    first_.resize(static_cast<std::size_t>(top >> shift_) + 1);
+    assert(last_.size() <= 65536);  // 3 x 255 levels and black at most: first_'s indices fit
+    // Step i starts bucket b when last_[i - 1] < b << shift_ <= last_[i].
+    std::size_t b = 0;
+    for (std::size_t i = 0; i < last_.size() && b < first_.size(); ++i) {
+        const std::int64_t last = last_[i];
+        const std::size_t end = last >= (static_cast<std::int64_t>(first_.size() - 1) << shift_)
+                                    ? first_.size()
+                                    : static_cast<std::size_t>(last >> shift_) + 1;
+        if (end > b) {
+            std::fill(first_.begin() + static_cast<std::ptrdiff_t>(b), first_.begin() + static_cast<std::ptrdiff_t>(end),
+                      static_cast<std::uint16_t>(i));
+            b = end;
+        }
+    }
 }
 
 }  // namespace raycaster::detail

@@ -7,10 +7,13 @@
 // thousands), and rounding to float and truncating to 8 bits keep it too. So the
 // contribution is constant between the d^2 at which some channel drops a level:
 // at most 3 x 255 steps, each found with a handful of exp() calls. A pixel then
-// needs only to know which step its d^2 falls in, and along a row of pixels
-// consecutive d^2 are close, so a cursor finds it in a step or two.
+// needs only to know which step its d^2 falls in: a table of the step at the
+// start of each bucket of d^2 gives it in a look-up, and a step or two more where
+// the bucket holds the end of a step.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -39,34 +42,24 @@ public:
     // How many steps there are (the table's size).
     std::size_t size() const { return last_.size(); }
 
-    // Reads the steps at a sequence of d^2: each read costs the number of steps
-    // between it and the previous one.
-    class Cursor {
-    public:
-        explicit Cursor(const FalloffSteps& steps) : last_(steps.last_.data()), color_(steps.color_.data()) {}
-        // contribution(color, falloff(d2, strength)), for d2 >= 0.
-        Color at(std::int64_t d2) {
-            while (d2 > last_[i_]) ++i_;
-            while (i_ > 0 && d2 <= last_[i_ - 1]) --i_;
-            return color_[i_];
-        }
-        // As at(), for a d2 no smaller than the previous read's.
-        Color up(std::int64_t d2) {
-            while (d2 > last_[i_]) ++i_;
-            return color_[i_];
-        }
-
-    private:
-        const std::int64_t* last_;
-        const Color* color_;
-        std::size_t i_ = 0;
-    };
+    // contribution(color, falloff(d2, strength)), for 0 <= d2 <= max_d2 (black
+    // beyond, if slowly): the step of d2's bucket of d^2, then on up to d2's own.
+    Color at(std::int64_t d2) const {
+        std::size_t i = first_[std::min(static_cast<std::size_t>(d2 >> shift_), first_.size() - 1)];
+        while (d2 > last_[i]) ++i;
+        return color_[i];
+    }
 
 private:
     // Step i holds d^2 in (last_[i - 1], last_[i]] (from 0 for i = 0) and gives
     // color_[i]; the final step runs to INT64_MAX and gives black.
     std::vector<std::int64_t> last_;
     std::vector<Color> color_;
+    // first_[b]: the step of d^2 = b << shift_, for the buckets of d^2 up to max_d2:
+    // a pixel's step is found without a cursor carried from the pixel before (see
+    // kernel.cpp, add_runs).
+    std::vector<std::uint16_t> first_;
+    int shift_ = 0;
 };
 
 }  // namespace raycaster::detail

@@ -404,29 +404,19 @@ void add_runs(const Mask& lit, const KernelPlan& plan, const Light& light, Box b
     const std::int64_t max_d2 = plan.scope.max_d2;
     std::vector<Color>& line = line_of(static_cast<std::size_t>(box.x1 - box.x0));
     if (plan.steps) {
-        // Each side of the light's column is read outwards from the pixel nearest
-        // the light, so that d^2 only rises along it and the cursor moves only up.
-        // Read left to right, with the cursor moving down towards the light, a
-        // white light of 1e5 on large_empty.png took 230-250 us, against 196-215
-        // outwards (one-light renders, AMD EPYC, 2026-12-22). `near` follows each
-        // side's first pixel, whose d^2 differs little from one run to the next.
-        FalloffSteps::Cursor near(*plan.steps);
+        // Each pixel's step looked up by its d^2 (falloff_steps.hpp). A cursor
+        // carried along the row, stepping as d^2 passed each step's end, took the
+        // branch the CPU mispredicts most where the channels' levels interleave:
+        // with the assignment's 8 coloured lights of 1e5, large_empty.png took 3.20
+        // ms with the cursor and 1.48 ms with the look-up, large.png 1.72 and 1.10
+        // ms; one white light (one channel's levels), 188-211 us and 202-215 us
+        // (render loops, AMD EPYC, 2026-12-22).
+        const FalloffSteps& steps = *plan.steps;
         accumulate_runs(lit, box, from, max_d2, acc, stats, [&](Color* cells, int y, int a, int b) {
             const std::int64_t dy = y - from.y;
             Color* out = line.data() - a;  // out[x] is pixel x
-            const int mid = std::clamp(from.x, a, b);
-            if (a < mid) {  // right to left from mid - 1
-                std::int64_t dx = from.x - (mid - 1), d2 = dx * dx + dy * dy;
-                near.at(d2);
-                FalloffSteps::Cursor cursor = near;
-                for (int x = mid - 1; x >= a; --x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
-            }
-            if (mid < b) {  // left to right from mid
-                std::int64_t dx = mid - from.x, d2 = dx * dx + dy * dy;
-                near.at(d2);
-                FalloffSteps::Cursor cursor = near;
-                for (int x = mid; x < b; ++x, d2 += 2 * dx + 1, ++dx) out[x] = cursor.up(d2);
-            }
+            std::int64_t dx = a - from.x, d2 = dx * dx + dy * dy;
+            for (int x = a; x < b; ++x, d2 += 2 * dx + 1, ++dx) out[x] = steps.at(d2);
             add_saturating(cells, line.data(), static_cast<std::size_t>(b - a));
         });
     } else if (!plan.by_d2.empty()) {

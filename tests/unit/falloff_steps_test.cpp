@@ -39,12 +39,10 @@ TEST(FalloffSteps, MatchTheRuleAtEveryDistanceForTheCourseStrengths) {
             const std::int64_t max_d2 = last_lit(color, strength, std::int64_t{1} << 40);
             ASSERT_GE(max_d2, 0);
             const FalloffSteps steps(color, strength, max_d2);
-            FalloffSteps::Cursor up(steps), down(steps);
             for (std::int64_t d2 = 0; d2 <= max_d2 + 50; ++d2) {
                 const Color want = rule(color, strength, d2);
-                const Color got = up.at(d2);
+                const Color got = steps.at(d2);
                 ASSERT_EQ(got, want) << "strength " << strength << " d2 " << d2;
-                ASSERT_EQ(down.at(max_d2 + 50 - d2), rule(color, strength, max_d2 + 50 - d2));
             }
             EXPECT_EQ(rule(color, strength, max_d2 + 1), kBlack);
         }
@@ -60,7 +58,7 @@ TEST(FalloffSteps, StepCountIsTheDistinctLevels) {
     // Nothing lit: only the black step.
     const FalloffSteps none(kBlack, 1e5, -1);
     EXPECT_EQ(none.size(), 1u);
-    EXPECT_EQ(FalloffSteps::Cursor(none).at(0), kBlack);
+    EXPECT_EQ(none.at(0), kBlack);
 }
 
 // Steps built only out to a bound (the farthest pixel a light reaches) search only
@@ -90,11 +88,10 @@ TEST(FalloffSteps, ABoundSearchesOnlyTheLevelsDroppedByThen) {
         if (reach < 0) continue;
         const std::int64_t bound = std::uniform_int_distribution<std::int64_t>(0, reach)(rng);
         const FalloffSteps steps(color, strength, bound);
-        FalloffSteps::Cursor cursor(steps);
         for (std::int64_t d2 = 0; d2 <= bound; d2 += 1 + d2 / 64) {
-            ASSERT_EQ(cursor.at(d2), rule(color, strength, d2)) << "strength " << strength << " d2 " << d2;
+            ASSERT_EQ(steps.at(d2), rule(color, strength, d2)) << "strength " << strength << " d2 " << d2;
         }
-        ASSERT_EQ(cursor.at(bound), rule(color, strength, bound));
+        ASSERT_EQ(steps.at(bound), rule(color, strength, bound));
     }
 }
 
@@ -114,7 +111,6 @@ TEST(FalloffSteps, MatchTheRuleWhereLevelsChangeForRandomLights) {
         const std::int64_t max_d2 = last_lit(color, strength, w * w + h * h);
         if (max_d2 < 0) continue;
         const FalloffSteps steps(color, strength, max_d2);
-        FalloffSteps::Cursor cursor(steps);
         // Where a channel of value c reaches level v: c * exp(-d2 / strength) = v.
         std::vector<std::int64_t> probes;
         for (const std::uint8_t c : {color.r, color.g, color.b}) {
@@ -125,10 +121,10 @@ TEST(FalloffSteps, MatchTheRuleWhereLevelsChangeForRandomLights) {
         }
         std::uniform_int_distribution<std::int64_t> anywhere(0, max_d2);
         for (int i = 0; i < 100; ++i) probes.push_back(anywhere(rng));
-        std::shuffle(probes.begin(), probes.end(), rng);  // the cursor takes any order
+        std::shuffle(probes.begin(), probes.end(), rng);  // any order
         for (const std::int64_t d2 : probes) {
             if (d2 < 0 || d2 > max_d2) continue;
-            ASSERT_EQ(cursor.at(d2), rule(color, strength, d2))
+            ASSERT_EQ(steps.at(d2), rule(color, strength, d2))
                 << "colour " << int{color.r} << "," << int{color.g} << "," << int{color.b} << " strength "
                 << strength << " d2 " << d2;
             ++checked;
