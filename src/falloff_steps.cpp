@@ -91,11 +91,12 @@ FalloffSteps::FalloffSteps(Color color, double strength, std::int64_t max_d2) {
     for (const std::int64_t d2 : last_) color_.push_back(contribution(color, falloff(d2, strength)));
     last_.push_back(std::numeric_limits<std::int64_t>::max());
     color_.push_back(kBlack);
-    // Buckets of d^2 a small part of the narrowest steps: those of the brightest
-    // levels, where the channels together drop a level every strength / levels of
-    // d^2. Then few buckets hold the end of a step, and few pixels need the search
-    // on from the bucket's step: that search is a branch the CPU mispredicts. At
-    // most kMostBuckets of them (64 KB).
+    // Buckets of d^2 a small part of the narrowest steps, those near the light, where
+    // the channels together drop a level every strength / levels of d^2, and at most
+    // kMostBuckets of them (64 KB; the bound is what decides at 1e5 over a 400 x 400
+    // image: buckets 8 wide against steps of about 390 for white). Then few buckets
+    // hold the end of a step, and few pixels need the search on from the bucket's
+    // step: that search is a branch the CPU mispredicts.
     constexpr std::int64_t kMostBuckets = std::int64_t{1} << 15;
     constexpr double kBucketsPerStep = 64;
     const std::int64_t top = std::max<std::int64_t>(max_d2, 0);

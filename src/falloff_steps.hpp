@@ -13,6 +13,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -42,9 +43,11 @@ public:
     // How many steps there are (the table's size).
     std::size_t size() const { return last_.size(); }
 
-    // contribution(color, falloff(d2, strength)), for 0 <= d2 <= max_d2 (black
-    // beyond, if slowly): the step of d2's bucket of d^2, then on up to d2's own.
+    // contribution(color, falloff(d2, strength)), for 0 <= d2 <= max_d2 (beyond, what
+    // the steps end with: black): the step of d2's bucket of d^2, then on up to d2's
+    // own (at most one step more per channel).
     Color at(std::int64_t d2) const {
+        assert(d2 >= 0);
         std::size_t i = first_[std::min(static_cast<std::size_t>(d2 >> shift_), first_.size() - 1)];
         while (d2 > last_[i]) ++i;
         return color_[i];
