@@ -113,8 +113,8 @@ FalloffSteps::FalloffSteps(Color color, double strength, std::int64_t max_d2) {
                                     ? first_.size()
                                     : static_cast<std::size_t>(last >> shift_) + 1;
         if (end > b) {
-            std::fill(first_.begin() + static_cast<std::ptrdiff_t>(b), first_.begin() + static_cast<std::ptrdiff_t>(end),
-                      static_cast<std::uint16_t>(i));
+            const auto at = [&](std::size_t k) { return first_.begin() + static_cast<std::ptrdiff_t>(k); };
+            std::fill(at(b), at(end), static_cast<std::uint16_t>(i));
             b = end;
         }
     }

@@ -55,16 +55,16 @@ private:
     Box box_;
 };
 
-// Where a buffer sums its light. A kernel whose cells are pixels may sum straight
-// into the output image and shade it there (in_output: no cells of its own, no
-// copy); `apart`, it keeps cells of its own, row after row, and copies each lit
-// span into the output when it shades it. The column engine's pieces sum apart
-// when it runs more than one thread: a block's part of a row of the output is not
-// whole cache lines, and with two threads writing interleaved parts of every row
-// the lines at the blocks' edges (and the lines the other core's prefetchers take)
-// passed between the cores every time a light was added. On large.png (8 lights of 1e5) the two threads'
-// adding took 1,468 us together against 1,268 us on one thread, and 1,252 us
-// summing apart (a loop of renders, AMD EPYC, 2 vCPUs, 2026-12-22).
+// Where a buffer sums its light. A kernel whose cells are pixels may sum straight into
+// the output image and shade it there (in_output: no cells of its own, no copy);
+// `apart`, it keeps cells of its own, row after row, and copies each lit span into the
+// output when it shades it. The column engine's pieces sum apart when it runs more than
+// one thread: a block's part of a row of the output is not whole cache lines, and with
+// two threads writing interleaved parts of every row the lines at the blocks' edges
+// (and the lines the other core's prefetchers take) passed between the cores every time
+// a light was added. On large.png (8 lights of 1e5) the two threads' adding took 1,468
+// us together against 1,268 us on one thread, and 1,252 us summing apart (a loop of
+// renders, AMD EPYC, 2 vCPUs, 2026-12-22).
 enum class Summing : std::uint8_t { in_output, apart };
 
 // A LightBuffer of `Cell`s; `Cell` must offer saturating_add(Cell, Cell), which

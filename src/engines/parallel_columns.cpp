@@ -163,15 +163,14 @@ Image run_parallel_columns(const RenderJob& job, RenderStats& stats) {
     // In blocks, band k of the output is shaded, every block's part of it, by the
     // thread that lights the last lights of the last block in it: the rows are then
     // written by one thread, whole. (Chunks shade their own bands and free their
-    // buffers as they are done: chunks are many, and their buffers all alive at
-    // once would hold the whole reach.) Shading each piece's part as it was done,
-    // two threads wrote interleaved parts of every row, and the lines passed
-    // between the cores: on
-    // large_dense.png (8 lights of 1e5, 2 threads) a band of the right block took
-    // 3-5 us to shade, against 1.6 us for all of a band's rows on one thread (a loop
-    // with timestamps). Two threads against one, paired repetitions of timing
-    // (AMD EPYC, 2 vCPUs, 2026-12-22): large.png 1.78x -> 1.83x, large_empty.png
-    // 1.92x -> 1.95x, large_dense.png 1.04x either way.
+    // buffers as they are done: chunks are many, and their buffers all alive at once
+    // would hold the whole reach.) Shading each piece's part as it was done, two
+    // threads wrote interleaved parts of every row, and the lines passed between the
+    // cores: on large_dense.png (8 lights of 1e5, 2 threads) a band of the right block
+    // took 3-5 us to shade, against 1.6 us for all of a band's rows on one thread (a
+    // loop with timestamps). Two threads against one, paired repetitions of timing (AMD
+    // EPYC, 2 vCPUs, 2026-12-22): large.png 1.78x -> 1.83x, large_empty.png 1.92x ->
+    // 1.95x, large_dense.png 1.04x either way.
     const bool rows_together = chunk == 0;
     std::size_t shaded_pieces = 0;  // the pieces that meet the reach
     for (std::size_t p = 0; p < piece_count; ++p) shaded_pieces += piece_box(p).empty() ? 0 : 1;
