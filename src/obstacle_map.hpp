@@ -78,6 +78,22 @@ public:
              fn);
     }
 
+    // Row y's or column x's cells as a line of bits: cell v (0 <= v < size) is bit
+    // v & 63 of words[(v >> 6) * stride]. Outside the image, a line of no cells.
+    struct BitLine {
+        const std::uint64_t* words = nullptr;
+        std::size_t stride = 1;
+        int size = 0;
+    };
+    BitLine row_line(int y) const {
+        if (y < 0 || y >= height_) return {};
+        return {.words = row_bits(y), .stride = 1, .size = width_};
+    }
+    BitLine column_line(int x) const {
+        if (x < 0 || x >= width_) return {};
+        return {.words = column_bits_.data() + x, .stride = static_cast<std::size_t>(width_), .size = height_};
+    }
+
     // Whether the bits are found sixteen pixels at a time (SSSE3, where the CPU has
     // it) rather than one by one, and whether whole words of 64 are found at once
     // (AVX-512BW and BMI2, where the CPU has them; the rest of a row sixteen or one

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
 #include <numeric>
 
 #include "visibility/coverage.hpp"
@@ -42,7 +43,7 @@ void VisibilityMask::merge_transposed(const VisibilityMask& t) {
         }
     }
     // t's pixel (y, x) is this one's (x, y).
-    set_ = set_.unite(Box{.x0 = t.set_.y0, .y0 = t.set_.x0, .x1 = t.set_.y1, .y1 = t.set_.x1});
+    note(t.set_.y0, t.set_.x0, t.set_.y1, t.set_.x1);
 }
 
 namespace {
@@ -197,6 +198,40 @@ struct Octant {
     }
 };
 
+// Calls fn(v) for the set bits v of `line` with a <= v <= b (0 <= a <= b <
+// line.size), in increasing (scan_up) or decreasing (scan_down) order, until fn
+// returns false.
+template <class Fn>
+void scan_up(const ObstacleMap::BitLine& line, int a, int b, Fn&& fn) {
+    auto k = static_cast<std::size_t>(a) >> 6;
+    const std::size_t last = static_cast<std::size_t>(b) >> 6;
+    std::uint64_t word = line.words[k * line.stride] & (~std::uint64_t{0} << (a & 63));
+    for (;;) {
+        if (k == last) word &= ~std::uint64_t{0} >> (63 - (b & 63));
+        for (; word != 0; word &= word - 1) {
+            if (!fn(static_cast<int>((k << 6) + static_cast<std::size_t>(__builtin_ctzll(word))))) return;
+        }
+        if (k == last) return;
+        word = line.words[++k * line.stride];
+    }
+}
+template <class Fn>
+void scan_down(const ObstacleMap::BitLine& line, int a, int b, Fn&& fn) {
+    auto k = static_cast<std::size_t>(b) >> 6;
+    const std::size_t first = static_cast<std::size_t>(a) >> 6;
+    std::uint64_t word = line.words[k * line.stride] & (~std::uint64_t{0} >> (63 - (b & 63)));
+    for (;;) {
+        if (k == first) word &= ~std::uint64_t{0} << (a & 63);
+        while (word != 0) {
+            const int top = 63 - __builtin_clzll(word);
+            if (!fn(static_cast<int>((k << 6) + static_cast<std::size_t>(top)))) return;
+            word &= ~(std::uint64_t{1} << top);
+        }
+        if (k == first) return;
+        word = line.words[--k * line.stride];
+    }
+}
+
 // The blocked open interval of local cell (c, k), c >= 1.
 Window blocked(SweepModel model, std::int64_t c, std::int64_t k) {
     if (model == SweepModel::course) return {{k, c + 1}, {k + 1, c}};
@@ -219,7 +254,7 @@ public:
                 SweepCounts& counts, SweepLists& lists, CoverageSink* coverage = nullptr)
         : obstacles_(obstacles), light_(light), o_(octant), model_(model),
           lag_(model == SweepModel::course ? 2 : 1),
-          max_d2_(max_d2), rows_(rows), columns_(columns), counts_(counts),
+          max_d2_(max_d2), rows_(rows), columns_(columns), total_(counts),
           windows_(lists.windows), next_(lists.next), pixels_(lists.pixels), next_pixels_(lists.next_pixels),
           solids_(lists.solids), cov_(coverage) {
         windows_.clear();
@@ -243,9 +278,32 @@ public:
     }
 
     void run() {
+        if (j_hi_ < j_lo_) return;  // the targets lie beside this octant
+        sweep();
+        // What the steps counted and the box of the runs they emitted, once.
+        total_.steps += counts_.steps;
+        total_.windows += counts_.windows;
+        total_.runs += counts_.runs;
+        total_.cells += counts_.cells;
+        total_.walks += counts_.walks;
+        total_.walk_steps += counts_.walk_steps;
+        total_.pixels += counts_.pixels;
+        total_.farthest_d2 = std::max(total_.farthest_d2, counts_.farthest_d2);
+        if (first_i_ < 0) return;
+        const int ia = o_.transposed ? o_.y(light_, first_i_, 0) : o_.x(light_, first_i_, 0);
+        const int ib = o_.transposed ? o_.y(light_, last_i_, 0) : o_.x(light_, last_i_, 0);
+        const int ja = o_.transposed ? o_.x(light_, 0, low_j_) : o_.y(light_, 0, low_j_);
+        const int jb = o_.transposed ? o_.x(light_, 0, high_j_) : o_.y(light_, 0, high_j_);
+        // Rows are the major axis in either mask (columns_ is transposed).
+        (o_.transposed ? rows_ : columns_)
+            .include(Box{.x0 = std::min(ja, jb), .y0 = std::min(ia, ib), .x1 = std::max(ja, jb) + 1,
+                         .y1 = std::max(ia, ib) + 1});
+    }
+
+private:
+    void sweep() {
         const std::int64_t reach = integer_sqrt(max_d2_);
         const std::int64_t last = std::min(reach, i_hi_);
-        if (j_hi_ < j_lo_) return;  // the targets lie beside this octant
         windows_.push_back({{0, 1}, {1, 1}});
         pixels_.push_back({});
         // floor(sqrt(max_d2 - i^2)), the reach's half-width at step i: it only
@@ -292,7 +350,6 @@ public:
         }
     }
 
-private:
     // Beyond this major distance the course walk's own error (it nudges 2e-8 off
     // each boundary it starts from, and those nudges add up along the way: at most
     // 4e-8 per unit of distance) may exceed the gap of 1 / i between a ray and a
@@ -489,14 +546,20 @@ private:
     void emit_run(std::int64_t i, std::int64_t j0, std::int64_t j1) {
         ++counts_.runs;
         note_set(counts_, i * i + j1 * j1, j1 - j0 + 1);  // 0 <= j0 <= j1
+        // The box of the runs, for the mask's bounds (run() grows them once: growing
+        // them run by run was a tenth of a faint light's sweep). Steps only increase.
+        if (first_i_ < 0) first_i_ = i;
+        last_i_ = i;
+        low_j_ = std::min(low_j_, j0);
+        high_j_ = std::max(high_j_, j1);
         if (o_.transposed) {
             const int y = o_.y(light_, i, j0);
             const int xa = o_.x(light_, i, j0), xb = o_.x(light_, i, j1);
-            rows_.set_run(y, std::min(xa, xb), std::max(xa, xb) + 1);
+            rows_.set_bits(y, std::min(xa, xb), std::max(xa, xb) + 1);
         } else {
             const int x = o_.x(light_, i, j0);
             const int ya = o_.y(light_, i, j0), yb = o_.y(light_, i, j1);
-            columns_.set_run(x, std::min(ya, yb), std::max(ya, yb) + 1);
+            columns_.set_bits(x, std::min(ya, yb), std::max(ya, yb) + 1);
         }
     }
 
@@ -522,13 +585,12 @@ private:
                 k0 = std::max<std::int64_t>(0, floor_div(w.lo.n * c, w.lo.d) - 1);
                 k1 = ceil_div(w.hi.n * (c + 1), w.hi.d) + 1;
             }
-            solid_cells(c, k0, k1);
             Slope from = w.lo;
             bool open = true, cut_any = false;
-            for (const std::int64_t k : solids_) {
+            for_each_solid(c, k0, k1, [&](std::int64_t k) {
                 const Window cell = blocked(model_, c, k);
-                if (!(cell.lo < w.hi)) break;     // this and every later cell lies above the window
-                if (!(from < cell.hi)) continue;  // below what is left of the window
+                if (!(cell.lo < w.hi)) return false;  // this and every later cell lies above the window
+                if (!(from < cell.hi)) return true;   // below what is left of the window
                 ++counts_.cells;
                 if (!rebuilt) {  // the windows before this one, untouched
                     next_.assign(windows_.begin(), windows_.begin() + static_cast<std::ptrdiff_t>(index));
@@ -539,8 +601,8 @@ private:
                 if (from <= cell.lo) keep({from, cell.lo});
                 from = cell.hi;
                 open = from <= w.hi;
-                if (!open) break;
-            }
+                return open;
+            });
             if (!rebuilt) continue;  // untouched, and so is every window before it
             if (!cut_any) {
                 keep(w, p);  // untouched: its pixels carry on
@@ -553,21 +615,34 @@ private:
         pixels_.swap(next_pixels_);
     }
 
-    // The solid cells (c, k) with k0 <= k <= k1 into solids_, by increasing k, read
-    // 64 at a time from the obstacle map's bits.
+    // Calls fn(k) for each solid cell (c, k) with 0 <= k0 <= k <= k1, by increasing
+    // k, until fn returns false: read 64 cells a word from the obstacle map's bits,
+    // upwards or downwards as the octant runs.
+    template <class Fn>
+    void for_each_solid(std::int64_t c, std::int64_t k0, std::int64_t k1, Fn&& fn) const {
+        // Step c's cells lie on a row where the major axis is y, else on a column.
+        const ObstacleMap::BitLine line = o_.transposed ? obstacles_.row_line(o_.y(light_, c, 0))
+                                                        : obstacles_.column_line(o_.x(light_, c, 0));
+        const std::int64_t at = o_.transposed ? light_.x : light_.y;
+        const int s = o_.transposed ? o_.sx : o_.sy;
+        // Cell k's coordinate on the line is at + s k; [a, b] is k0..k1's, clipped.
+        const std::int64_t a = std::max<std::int64_t>(s > 0 ? at + k0 : at - k1, 0);
+        const std::int64_t b = std::min<std::int64_t>(s > 0 ? at + k1 : at - k0, line.size - 1);
+        if (a > b) return;
+        if (s > 0) {
+            scan_up(line, static_cast<int>(a), static_cast<int>(b), [&](int v) { return fn(v - at); });
+        } else {
+            scan_down(line, static_cast<int>(a), static_cast<int>(b), [&](int v) { return fn(at - v); });
+        }
+    }
+
+    // The solid cells (c, k) with k0 <= k <= k1 into solids_, by increasing k.
     void solid_cells(std::int64_t c, std::int64_t k0, std::int64_t k1) {
         solids_.clear();
-        const int a = o_.transposed ? o_.x(light_, c, k0) : o_.y(light_, c, k0);
-        const int b = o_.transposed ? o_.x(light_, c, k1) : o_.y(light_, c, k1);
-        const int at = o_.transposed ? light_.x : light_.y;
-        const int s = o_.transposed ? o_.sx : o_.sy;
-        const auto add = [&](int v) { solids_.push_back(s * (v - at)); };
-        if (o_.transposed) {
-            obstacles_.for_each_solid_in_row(o_.y(light_, c, 0), std::min(a, b), std::max(a, b), add);
-        } else {
-            obstacles_.for_each_solid_in_column(o_.x(light_, c, 0), std::min(a, b), std::max(a, b), add);
-        }
-        if (s < 0) std::reverse(solids_.begin(), solids_.end());
+        for_each_solid(c, k0, k1, [&](std::int64_t k) {
+            solids_.push_back(k);
+            return true;
+        });
     }
 
     void keep(Window w, WindowPixels p = {}) {
@@ -588,7 +663,11 @@ private:
     std::int64_t max_d2_;
     VisibilityMask& rows_;     // the y-major octants' pixels
     VisibilityMask& columns_;  // the x-major octants' pixels, transposed
-    SweepCounts& counts_;
+    SweepCounts& total_;  // the sweep's counts, added to once run() is done
+    SweepCounts counts_;  // this octant's (kept apart: the steps count into locals the compiler may hold)
+    // The steps and minor distances of the runs emitted (first_i_ < 0: none yet).
+    std::int64_t first_i_ = -1, last_i_ = -1;
+    std::int64_t low_j_ = std::numeric_limits<std::int64_t>::max(), high_j_ = -1;
     std::int64_t i_lo_ = 0, i_hi_ = 0, j_lo_ = 0, j_hi_ = 0;
     bool axis_open_ = false;  // course: no solid cell yet on the light's row or column (this octant's side)
     std::vector<Window>& windows_;
@@ -623,10 +702,13 @@ enum class Quadrant {
 // The quadrant of directions (sx, sy) seen from `light` (its row and column
 // included), within `box` and the light's reach. A walk to a pixel tests only
 // cells of the box spanned by the light and the pixel (walk.hpp; an exact segment
-// stays inside it too), so if no obstacle lies in the box spanned by the light and
-// the quadrant, every pixel of the quadrant is lit under either model. The box
-// tested is grown by one pixel as a margin, as for a whole reach (kernel.cpp).
-// Sets those pixels in `lit` when it returns Quadrant::clear, nothing otherwise.
+// stays inside it too), so if no obstacle lies in the union of those boxes over the
+// quadrant's pixels within the reach, every one of them is lit under either model.
+// That union is the quarter disc of the reach itself (a pixel's box holds only
+// pixels nearer on both axes), not its square: with the assignment's faint lights
+// (8 of 42 on large.png) it makes 2 more quadrants of 32 clear. It is tested grown
+// by one pixel as a margin, as for a whole reach (kernel.cpp). Sets those pixels in
+// `lit` when it returns Quadrant::clear, nothing otherwise.
 Quadrant light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int sx, int sy, Box box,
                         std::int64_t max_d2, VisibilityMask& lit, SweepCounts& counts) {
     const std::int64_t reach = integer_sqrt(max_d2);
@@ -638,18 +720,31 @@ Quadrant light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int s
     const auto [x0, x1] = span(light.x, sx, box.x0, box.x1);
     const auto [y0, y1] = span(light.y, sy, box.y0, box.y1);
     if (x0 >= x1 || y0 >= y1) return Quadrant::beside;
-    const Box near{sx > 0 ? light.x - 1 : x0 - 1, sy > 0 ? light.y - 1 : y0 - 1, sx > 0 ? x1 + 1 : light.x + 2,
-                   sy > 0 ? y1 + 1 : light.y + 2};
-    if (!obstacles.clear(near)) return Quadrant::swept;
+    // Local row y (Y = light.y + sy y) of the grown quarter disc spans local x (X =
+    // light.x + sx x) from -1 to one past the end of disc row max(y - 1, 0), the
+    // reach's half-width there, stepped down as y grows.
+    std::int64_t half = reach;
+    for (std::int64_t y = -1; y <= reach + 1; ++y) {
+        const std::int64_t above = std::max<std::int64_t>(y - 1, 0);
+        while (half * half > max_d2 - above * above) --half;
+        const int row = light.y + sy * static_cast<int>(y), end = static_cast<int>(half) + 1;
+        if (row < 0 || row >= obstacles.height()) continue;
+        const int a = std::max(sx > 0 ? light.x - 1 : light.x - end, 0);
+        const int b = std::min(sx > 0 ? light.x + end + 1 : light.x + 2, obstacles.width());
+        if (a < b && any_set(obstacles.row_bits(row), a, b)) return Quadrant::swept;
+    }
     // Each row of the quadrant within the reach (the radius cull's rows).
     RowsWithin rows(Box{x0, y0, x1, y1}, light, max_d2);
+    Box set{.x0 = x1, .y0 = y1, .x1 = x0, .y1 = y0};  // the runs' box, grown as they come
     for (int y = y0; y < y1; ++y) {
         const auto [a, b] = rows.at(y);
         if (a >= b) continue;
-        lit.set_run(y, a, b);
+        lit.set_bits(y, a, b);
+        set = {.x0 = std::min(set.x0, a), .y0 = std::min(set.y0, y), .x1 = std::max(set.x1, b), .y1 = y + 1};
         const std::int64_t dy = y - light.y, far_dx = std::max(std::abs(a - light.x), std::abs(b - 1 - light.x));
         note_set(counts, dy * dy + far_dx * far_dx, static_cast<std::uint64_t>(b - a));
     }
+    lit.include(set);
     return Quadrant::clear;
 }
 

@@ -40,7 +40,9 @@
 // window reaches.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "bits.hpp"
@@ -88,6 +90,12 @@ public:
     }
     // Sets pixels [x0, x1) of row y (inside the box).
     void set_run(int y, int x0, int x1);
+    // The same without growing set_bounds(), for a caller that sets many runs and
+    // then grows it once with include(), by a box holding them all.
+    void set_bits(int y, int x0, int x1);
+    void include(Box b) {
+        if (!b.empty()) note(b.x0, b.y0, b.x1, b.y1);
+    }
 
     // Calls fn(x0, x1) for each maximal run [x0, x1) of set pixels of row y
     // within [from, to) (clipped to the box), left to right.
@@ -100,17 +108,25 @@ public:
 
     // A box holding every pixel set so far (empty when none is): readers skip the
     // rows and columns outside it, so that reading a mask costs what it holds.
-    Box set_bounds() const { return set_; }
+    Box set_bounds() const { return set_.empty() ? Box{} : set_; }
 
 private:
-    void note(int x0, int y, int x1) { set_ = set_.unite(Box{.x0 = x0, .y0 = y, .x1 = x1, .y1 = y + 1}); }
+    // set_ grown to hold [x0, x1) x [y0, y1) (not empty): no test for an empty set_,
+    // whose sentinel ends lose every comparison (a sweep notes every run it emits).
+    void note(int x0, int y0, int x1, int y1) {
+        set_ = {.x0 = std::min(set_.x0, x0), .y0 = std::min(set_.y0, y0), .x1 = std::max(set_.x1, x1),
+                .y1 = std::max(set_.y1, y1)};
+    }
+    void note(int x0, int y, int x1) { note(x0, y, x1, y + 1); }
 
     std::size_t bit_index(int x, int y) const {
         return static_cast<std::size_t>(y - box_.y0) * row_bits_ + static_cast<std::size_t>(x - box_.x0);
     }
 
     Box box_;
-    Box set_;                   // set_bounds()
+    // set_bounds(); empty, the ends that every set pixel moves.
+    Box set_{.x0 = std::numeric_limits<int>::max(), .y0 = std::numeric_limits<int>::max(),
+             .x1 = std::numeric_limits<int>::min(), .y1 = std::numeric_limits<int>::min()};
     std::size_t row_bits_ = 0;  // bits per row, a multiple of 64
     ZeroedArray<std::uint64_t> words_;  // zeroed_array.hpp: warm blocks reused across lights and threads
 };
@@ -132,6 +148,11 @@ void add_sweep_counts(RenderStats& stats, const SweepCounts& counts);
 inline void VisibilityMask::set_run(int y, int x0, int x1) {
     if (x0 >= x1) return;
     note(x0, y, x1);
+    set_bits(y, x0, x1);
+}
+
+inline void VisibilityMask::set_bits(int y, int x0, int x1) {
+    if (x0 >= x1) return;
     std::uint64_t* row = words_.data() + static_cast<std::size_t>(y - box_.y0) * (row_bits_ >> 6);
     const auto a = static_cast<std::size_t>(x0 - box_.x0), b = static_cast<std::size_t>(x1 - box_.x0);  // [a, b)
     const std::size_t wa = a >> 6, wb = (b - 1) >> 6;
@@ -148,9 +169,10 @@ inline void VisibilityMask::set_run(int y, int x0, int x1) {
 
 template <class Fn>
 void VisibilityMask::for_each_run(int y, int from, int to, Fn&& fn) const {
-    const int lo = std::max(from, set_.x0) - box_.x0;
-    const int hi = std::min(to, set_.x1) - box_.x0;
-    if (lo >= hi || y < set_.y0 || y >= set_.y1) return;
+    const Box set = set_bounds();
+    const int lo = std::max(from, set.x0) - box_.x0;
+    const int hi = std::min(to, set.x1) - box_.x0;
+    if (lo >= hi || y < set.y0 || y >= set.y1) return;
     const std::uint64_t* row = words_.data() + static_cast<std::size_t>(y - box_.y0) * (row_bits_ >> 6);
     for_each_set_run(row, lo, hi, [&](int a, int b) { fn(box_.x0 + a, box_.x0 + b); });
 }

@@ -106,12 +106,14 @@ void random_scenes(SweepModel model, std::uint64_t seed, int count) {
 
 TEST(Sweep, CourseEqualsTheWalkOnRandomScenes) { random_scenes(SweepModel::course, 11, 3000); }
 
-// A quadrant (the light's row and column included) with no obstacle in it, nor
-// in the pixel around it that a walk may test, is lit without sweeping it. One
-// obstacle near a light of reach 10 in a 41 x 41 scene decides, by hand, which of
-// the four quadrants of the light at (20, 20) count as clear: the quadrant going
-// (sx, sy) spans x from 20 to 20 + 10 sx and y likewise, and the box tested is
-// that grown by one pixel.
+// A quadrant (the light's row and column included) with no obstacle in the part
+// of it within the reach, nor in the pixel around that part, is lit without
+// sweeping it. One obstacle near a light of reach 10 (max d^2 = 100) in a 41 x 41
+// scene decides, by hand, which of the four quadrants of the light at (20, 20)
+// count as clear. In the quadrant going (sx, sy), at local (x, y) = (sx (X - 20),
+// sy (Y - 20)), the reach's row y ends at x = floor(sqrt(100 - y^2)): 10 for y = 0,
+// 8 for y = 6, 6 for y = 8, 4 for y = 9, 0 for y = 10. Grown by one pixel, row y
+// (-1 to 11) spans x from -1 to one past row max(y - 1, 0)'s end.
 TEST(Sweep, AQuadrantWithNoObstacleNearIsLitWithoutASweep) {
     struct Case {
         PixelLocation obstacle;  // x < 0: none
@@ -125,6 +127,12 @@ TEST(Sweep, AQuadrantWithNoObstacleNearIsLitWithoutASweep) {
         {.obstacle = {.x = 25, .y = 19}, .clear = 2},  // one row above the light: (+, -) and (+, +)
         {.obstacle = {.x = 21, .y = 21}, .clear = 0},  // touching the light's cell: every grown box
         {.obstacle = {.x = 31, .y = 20}, .clear = 2},  // on the row, just past the reach: (+, +), (+, -)
+        // Local (9, 9) of (+, +): in the quadrant's square, but row 9 of the grown
+        // disc ends at x = 6 + 1 (row 8's end, plus one), and row 10 at 4 + 1.
+        {.obstacle = {.x = 29, .y = 29}, .clear = 4},
+        // Local (9, 7) of (+, +): 81 + 49 > 100, beyond the reach, but beside (8, 6)
+        // (64 + 36 = 100): row 7 ends at 8 + 1.
+        {.obstacle = {.x = 29, .y = 27}, .clear = 3},
     };
     for (const SweepModel model : {SweepModel::course, SweepModel::exact}) {
         for (const Case& c : cases) {

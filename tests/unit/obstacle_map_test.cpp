@@ -105,6 +105,30 @@ TEST(ObstacleMap, ActiveBoxesHoldTheirCellsGrownByTwo) {
     }
 }
 
+// Boxes that start and end anywhere in a word, in rows whose last word is whole or
+// not: parts of words are read whole (64 at once) where the word and the two bytes
+// after it lie in the image, else sixteen or one at a time.
+TEST(ObstacleMap, RandomActiveBoxesHoldTheirCells) {
+    std::mt19937 rng(20261222);
+    for (const int width : {64, 65, 128, 150, 200}) {
+        const int height = 40;
+        const Image scene = near_threshold_scene(width, height, rng);
+        for (int n = 0; n < 30; ++n) {
+            std::uniform_int_distribution<int> x0(0, width - 1), y0(0, height - 1);
+            const int bx = x0(rng), by = y0(rng);
+            const Box b{.x0 = bx, .y0 = by, .x1 = std::uniform_int_distribution<int>(bx + 1, width)(rng),
+                        .y1 = std::uniform_int_distribution<int>(by + 1, height)(rng)};
+            const ObstacleMap map(scene, {b});
+            const Box grown = Box{.x0 = b.x0 - 2, .y0 = b.y0 - 2, .x1 = b.x1 + 2, .y1 = b.y1 + 2}.intersect(
+                Box{.x0 = 0, .y0 = 0, .x1 = width, .y1 = height});
+            for (int y = grown.y0; y < grown.y1; ++y)
+                for (int x = grown.x0; x < grown.x1; ++x)
+                    ASSERT_EQ(map.solid(x, y), is_obstacle(scene.at(x, y)))
+                        << "width " << width << ", box " << n << ", at " << x << ", " << y;
+        }
+    }
+}
+
 TEST(ObstacleMap, SolidRunsAndClearBoxesMatchTheBits) {
     std::mt19937 rng(11);
     const Image scene = near_threshold_scene(130, 40, rng);
