@@ -37,6 +37,19 @@ inline Vec2 direction(PixelLocation a, PixelLocation b) {
     return {std::cos(theta), std::sin(theta)};
 }
 
+// |v - std::round(v)|, v's distance to the nearest integer, exactly, for |v| <
+// 2^52, without std::round: on x86-64 without SSE4.1 that is a call into libm
+// while floor is inline, and the walk asks up to three times a step (a walk step
+// took 20-24 ns with the calls; see docs/performance.md). Both are exact: v -
+// round(v) by Sterbenz's lemma (round(v) lies within a factor of two of v, or is
+// 0), and so is f = a - floor(a) (floor(a) is 0 or within a factor of two of a);
+// 1 - f is exact for f >= 1/2 and, where it is not, is above 1/2 > f.
+inline double distance_to_integer(double v) {
+    const double a = std::abs(v);
+    const double f = a - std::floor(a);
+    return f < 1.0 - f ? f : 1.0 - f;
+}
+
 // Rule 7: moves p to the next cell boundary along d and returns the cell entered.
 // The nudge of 2 * epsilon off a boundary, the 8 * epsilon corner tolerance and
 // the cells returned are the course's own.
@@ -45,9 +58,9 @@ inline PixelLocation step(Vec2& p, Vec2 d) {
     const double sx = d.x < 0 ? -1.0 : 1.0;
     const double sy = d.y < 0 ? -1.0 : 1.0;
     double ax = p.x;
-    if (std::abs(p.x - std::round(p.x)) < eps) ax += sx * 2 * eps;
+    if (distance_to_integer(p.x) < eps) ax += sx * 2 * eps;
     double ay = p.y;
-    if (std::abs(p.y - std::round(p.y)) < eps) ay += sy * 2 * eps;
+    if (distance_to_integer(p.y) < eps) ay += sy * 2 * eps;
     const double bxd = d.x < 0 ? std::floor(ax) : std::ceil(ax);
     const double byd = d.y < 0 ? std::floor(ay) : std::ceil(ay);
     const int bx = static_cast<int>(bxd);
@@ -70,7 +83,7 @@ inline PixelLocation step(Vec2& p, Vec2 d) {
     if (tx < ty) {
         p.x = bx;
         p.y += d.y * tx;
-        if (std::abs(p.y - std::round(p.y)) < 8 * eps) {
+        if (distance_to_integer(p.y) < 8 * eps) {
             p.y = by;  // a lattice corner: the walk passes it diagonally
             return {bx, by};
         }
@@ -78,7 +91,7 @@ inline PixelLocation step(Vec2& p, Vec2 d) {
     }
     p.x += d.x * ty;
     p.y = by;
-    if (std::abs(p.x - std::round(p.x)) < 8 * eps) {
+    if (distance_to_integer(p.x) < 8 * eps) {
         p.x = bx;
         return {bx, by};
     }

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <random>
 #include <set>
 #include <string>
 #include <utility>
@@ -80,6 +81,42 @@ TEST(Direction, GeneralAngleIsTheCentreToCentreUnitVector) {
 }
 
 // ---- Rule 7: step --------------------------------------------------------------
+
+// The walk's nearness to a lattice line is |v - round(v)|, taken without
+// std::round (distance_to_integer): the same double wherever it is asked, which is
+// checked against std::round itself at integers and halves and a few ulps either
+// side of them, at the tolerances' distances, at both signs and magnitudes up to
+// 2^51, and at 200,000 random values.
+TEST(DistanceToInteger, IsAbsVMinusRoundVEverywhere) {
+    std::vector<double> values{0.0, -0.0, 0.5, -0.5, 1e-8, 8e-8, 2e-8, 1.0 - 1e-8, 3.0 + 8e-8, 0x1p51 + 0.5};
+    for (const double base : {0.0, 1.0, 2.0, 3.0, 7.0, 255.0, 400.0, 511.0, 512.0, 1023.5, 4096.0, 8191.0,
+                              65535.5, 0x1p31, 0x1p51}) {
+        for (const double centre : {base, base + 0.5}) {
+            double up = centre, down = centre;
+            for (int k = 0; k < 8; ++k) {
+                values.push_back(up);
+                values.push_back(down);
+                up = std::nextafter(up, INFINITY);
+                down = std::nextafter(down, -INFINITY);
+            }
+            for (const double off : {1e-8, 2e-8, 8e-8, 1e-7, 0.25}) {
+                values.push_back(centre + off);
+                values.push_back(centre - off);
+            }
+        }
+    }
+    std::mt19937_64 rng(20261222);
+    std::uniform_real_distribution<double> wide(-9000.0, 9000.0), unit(0.0, 1.0);
+    for (int k = 0; k < 100000; ++k) {
+        values.push_back(wide(rng));
+        values.push_back(std::floor(wide(rng)) + (unit(rng) < 0.5 ? 1e-8 : -1e-8) * unit(rng));
+    }
+    for (const double v : values) {
+        for (const double s : {v, -v}) {
+            ASSERT_EQ(distance_to_integer(s), std::abs(s - std::round(s))) << std::hexfloat << s;
+        }
+    }
+}
 
 TEST(Step, PositiveXAxisFromACorner) {
     // p = (2, 3), d = (1, 0). a. sx = sy = +1 (d.y = 0 is not < 0).
