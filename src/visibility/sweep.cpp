@@ -275,6 +275,8 @@ public:
         // Coverage: both octants beside an axis or a diagonal give their half of its pixels.
         j_lo_ = std::max(j_lo_, std::int64_t{o_.owns_axis || cov_ ? 0 : 1});
         if (model_ == SweepModel::course) axis_open_ = o_.owns_axis;
+        const auto far = static_cast<std::uint64_t>(std::max(obstacles.width(), obstacles.height())) + 1;
+        coordinate_bits_ = 64 - __builtin_clzll(far);  // far < 2^k
     }
 
     void run() {
@@ -379,20 +381,22 @@ private:
         // to corner, g = gcd(i, j) apart, there are (i - j) / g + 1 such steps, so it
         // arrives e = 2e-8 * (j / i) * ((i - j) / g + 1) short, the same at every
         // corner once one is missed (e only grows until a corner is passed
-        // diagonally). So:
-        //   - e < 7e-8 (2 j (i - j + g) < 7 g i): every corner passed diagonally, as
-        //     the window's closed end says: lit;
-        //   - e > 9e-8: every corner passed short, entering the side cell below it
-        //     (local (a, b - 1), whose blocked interval ends at the ray's slope):
-        //     shadowed exactly when a window's lower end is the ray's slope, lit
-        //     when only its upper end is;
+        // diagonally), give or take the walk's own rounding (within_rounding). So:
+        //   - e below 8e-8 by more than that: every corner passed diagonally, as the
+        //     window's closed end says: lit;
+        //   - e above 8e-8 by more than that: every corner passed short, entering
+        //     the side cell below it (local (a, b - 1), whose blocked interval ends
+        //     at the ray's slope): shadowed exactly when a window's lower end is the
+        //     ray's slope, lit when only its upper end is;
         //   - in between rounding could go either way: the walk decides.
-        const auto drift = [i](std::int64_t j) {
-            // The diagonal, where g = i and e = 2 i^2 < 7 i^2, needs no gcd: it ends
-            // every step of the window that reaches it.
+        const auto drift = [this, i](std::int64_t j) {
+            // The diagonal, where g = i and e = 2e-8 < 8e-8 by far, needs no gcd: it
+            // ends every step of the window that reaches it.
             if (j == i) return Drift::none;
-            const std::int64_t g = std::gcd(i, j), e = 2 * j * (i - j + g);
-            return e < 7 * g * i ? Drift::none : e <= 9 * g * i ? Drift::unsure : Drift::short_of_corners;
+            // In units of 1e-8 / (g i): e and the tolerance.
+            const std::int64_t g = std::gcd(i, j), e = 2 * j * (i - j + g), tolerance = 8 * g * i;
+            if (within_rounding(e - tolerance, g * i, i + j)) return Drift::unsure;
+            return e < tolerance ? Drift::none : Drift::short_of_corners;
         };
         const bool on_lo = w.lo.n * i == a * w.lo.d;
         const bool on_hi = w.hi.n * i == b * w.hi.d;
@@ -409,6 +413,27 @@ private:
         }
         if (on_hi && j1 == b && b >= j0 && drift(b) == Drift::unsure) walk(i, b), --j1;
         if (j0 <= j1) emit_run(i, j0, j1);
+    }
+
+    // Whether a walk's arrival at a corner, modelled as `delta` / gi units of 1e-8
+    // beyond its tolerance, could fall on either side of it once the walk's own
+    // rounding is counted, the walk having taken at most n = i + j steps from the
+    // light. Every coordinate the walk holds lies within (-2^k, 2^k) (k:
+    // coordinate_bits_), where a double's rounding errs by at most 2^(k - 54).
+    // Between exact points (the light's corner, a corner passed diagonally) each
+    // step rounds a product of at most 1 (one cell's advance, whose factors carry
+    // a relative error of at most 2^-53 each, the direction's from atan2, cos and
+    // sin a few times that) and a sum, and a nudge's sum: the position's error
+    // grows by less than 2^-50 + 2^(k - 52) a step, about 1e-13 in a 512-pixel
+    // image. The bound taken is four times that over n + 4 steps; within it the
+    // walk decides. Worked in integers (128 bits: the right side reaches 2^99 for
+    // i < 3536 and k <= 32): |delta| 1e-8 / gi <= 4 (n + 4) (2^-50 + 2^(k - 52)).
+    bool within_rounding(std::int64_t delta, std::int64_t gi, std::int64_t n) const {
+        __extension__ using u128 = unsigned __int128;
+        const u128 off = static_cast<u128>(delta < 0 ? -delta : delta) << 52;
+        const u128 bound = u128{4} * static_cast<u128>(n + 4) * (u128{4} + (u128{1} << coordinate_bits_)) *
+                           static_cast<u128>(gi) * u128{100000000};
+        return off <= bound;
     }
 
     // Coverage of step i (coverage.hpp): the pixels each window holds wholly become
@@ -669,6 +694,9 @@ private:
     std::int64_t first_i_ = -1, last_i_ = -1;
     std::int64_t low_j_ = std::numeric_limits<std::int64_t>::max(), high_j_ = -1;
     std::int64_t i_lo_ = 0, i_hi_ = 0, j_lo_ = 0, j_hi_ = 0;
+    // k with every coordinate of a walk in the image, or a pixel beside it, below
+    // 2^k in magnitude (within_rounding).
+    int coordinate_bits_ = 0;
     bool axis_open_ = false;  // course: no solid cell yet on the light's row or column (this octant's side)
     std::vector<Window>& windows_;
     std::vector<Window>& next_;

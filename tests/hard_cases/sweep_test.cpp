@@ -153,14 +153,15 @@ TEST(Sweep, AQuadrantWithNoObstacleNearIsLitWithoutASweep) {
 
 // Scenes full of lattice corners that rays pass exactly: checkerboards, sparse
 // grids of single cells, and diagonal lines, up to 160 pixels, so that rays pass
-// many corners and the walk's drift grows. Counts the walks: the test also shows
-// that the path that walks ran.
+// many corners and the walk's drift grows. Every other scene lies at x = 4096 and
+// beyond in a wider image, where the walk's coordinates round 16 times coarser
+// than in a scene below 512 pixels (sweep.cpp, within_rounding).
 TEST(Sweep, CourseEqualsTheWalkWhereRaysPassLatticeCorners) {
     hard::Rng rng(hard::seed_or(13));
-    std::uint64_t walks = 0;
     for (int n = 0; n < hard::scaled(60); ++n) {
         const int w = rng.between(40, 160), h = rng.between(40, 160);
-        Image scene(w, h, kWhite);
+        const int left = n % 2 == 1 ? rng.between(4096, 6000) : 0;
+        Image scene(left + w, h, kWhite);
         const int kind = n % 3, period = rng.between(2, 9), phase = rng.between(0, 8);
         for (int y = 0; y < h; ++y) {
             for (int x = 0; x < w; ++x) {
@@ -168,19 +169,52 @@ TEST(Sweep, CourseEqualsTheWalkWhereRaysPassLatticeCorners) {
                 if (kind == 0) solid = (x / period + y / period) % 2 == 0 && rng.chance(70);
                 if (kind == 1) solid = (x + phase) % period == 0 && (y + phase) % (period + 1) == 0;
                 if (kind == 2) solid = (x * 3 + y * period + phase) % 23 == 0;
-                if (solid) scene.at(x, y) = kBlack;
+                if (solid) scene.at(left + x, y) = kBlack;
             }
         }
         const detail::ObstacleMap map(scene);
-        const PixelLocation light{rng.between(0, w - 1), rng.between(0, h - 1)};
+        const PixelLocation light{left + rng.between(0, w - 1), rng.between(0, h - 1)};
         detail::SweepCounts counts;
-        ASSERT_EQ(compare(map, light, map.bounds(), std::int64_t{w} * w + std::int64_t{h} * h, SweepModel::course,
-                          counts, "corner scene " + std::to_string(n)),
+        const detail::Box pattern{.x0 = left, .y0 = 0, .x1 = left + w, .y1 = h};
+        ASSERT_EQ(compare(map, light, pattern, std::int64_t{w} * w + std::int64_t{h} * h, SweepModel::course, counts,
+                          "corner scene " + std::to_string(n) + " at x = " + std::to_string(left)),
                   0);
-        walks += counts.walks;
     }
-    EXPECT_GT(walks, 0u) << "some rays pass a solid cell's corner where the walk has drifted";
 }
+
+// One solid cell whose corner a ray passes exactly, where the walk's drift is
+// near its corner tolerance. Seen from the light's corner, local cell (21, 16)
+// spans x in [21, 22] and y in [16, 17] and blocks the slopes (16/22, 17/21); the
+// ray to pixel (21 m, 17 m) passes its corner (21, 17) and, m times, corners g = m
+// apart. The walk arrives at each e = 2e-8 (j / i) ((i - j) / g + 1) = 2e-8 (17 /
+// 21) 5 = 8.095e-8 short of it (sweep.cpp), 0.095e-8 past its tolerance of 8e-8.
+// The rounding bound (within_rounding) is 4 (n + 4) (2^-50 + 2^(k - 52)) over n = i
+// + j = 38 m steps: in a 200-pixel image (k = 8) it is 0.004e-8 at m = 4, so the
+// sweep decides every pixel of the ray itself; in one 4,300 wide (k = 13) it is
+// 0.058e-8, 0.086e-8 and 0.114e-8 at m = 2, 3 and 4, so pixel (84, 68) is walked and
+// (42, 34) and (63, 51) are not. Every pixel of both scenes is checked against the
+// walk itself.
+TEST(Sweep, ACornerWhereRoundingCouldDecideIsWalked) {
+    for (const int left : {0, 4100}) {
+        Image scene(left + 200, 120, kWhite);
+        const PixelLocation light{left + 10, 10};
+        scene.at(light.x + 21, light.y + 16) = kBlack;
+        const detail::ObstacleMap map(scene);
+        detail::SweepCounts counts;
+        const detail::Box around{.x0 = left, .y0 = 0, .x1 = left + 200, .y1 = 120};
+        ASSERT_EQ(compare(map, light, around, 100 * 100 + 80 * 80, SweepModel::course, counts,
+                          "one corner at x = " + std::to_string(left)),
+                  0);
+        if (left == 0) {
+            EXPECT_EQ(counts.walks, 0u) << "in a small image rounding decides no corner here";
+        } else {
+            // m = 4 (84, 68) is the first pixel of the ray that is walked; within
+            // the reach (d^2 <= 16,400) m = 4 only: 105^2 + 85^2 is beyond.
+            EXPECT_EQ(counts.walks, 1u) << "pixel (84, 68) beyond the light is walked";
+        }
+    }
+}
+
 // Every obstacle pattern of a 3 x 3 block, at every offset of a 9 x 9 scene, seen
 // from its centre and from a corner: all 512 x 49 scenes, every pixel, both models.
 TEST(Sweep, EveryPatternOfABlockAtEveryOffset) {
