@@ -379,9 +379,12 @@ private:
         // a corner) starts 2e-8 past it (walk.hpp's nudge) and so ends 2e-8 * slope
         // short on the minor axis; no other step moves it off the line. From corner
         // to corner, g = gcd(i, j) apart, there are (i - j) / g + 1 such steps, so it
-        // arrives e = 2e-8 * (j / i) * ((i - j) / g + 1) short, the same at every
-        // corner once one is missed (e only grows until a corner is passed
-        // diagonally), give or take the walk's own rounding (within_rounding). So:
+        // arrives e = 2e-8 * (j / i) * ((i - j) / g + 1) short (at least 2e-8), give
+        // or take the walk's own rounding (within_rounding). That is the same at
+        // every corner while each is passed diagonally (the snap puts the walk back
+        // on the line); once one is missed the walk only falls further short, so
+        // the first corner decides. Where the rounding could reach e itself, the
+        // walk could run ahead of the line instead, and it decides. So:
         //   - e below 8e-8 by more than that: every corner passed diagonally, as the
         //     window's closed end says: lit;
         //   - e above 8e-8 by more than that: every corner passed short, entering
@@ -395,7 +398,9 @@ private:
             if (j == i) return Drift::none;
             // In units of 1e-8 / (g i): e and the tolerance.
             const std::int64_t g = std::gcd(i, j), e = 2 * j * (i - j + g), tolerance = 8 * g * i;
-            if (within_rounding(e - tolerance, g * i, i + j)) return Drift::unsure;
+            if (within_rounding(e - tolerance, g * i, i + j) || within_rounding(e, g * i, i + j)) {
+                return Drift::unsure;
+            }
             return e < tolerance ? Drift::none : Drift::short_of_corners;
         };
         const bool on_lo = w.lo.n * i == a * w.lo.d;
