@@ -57,25 +57,11 @@ public:
         return row_bits_.data() + static_cast<std::size_t>(y) * row_words_;
     }
 
-    // Calls fn(x) for each solid cell (x, y) with x0 <= x <= x1, in increasing x;
-    // cells outside the image are open.
-    template <class Fn>
-    void for_each_solid_in_row(int y, int x0, int x1, Fn&& fn) const {
-        if (y < 0 || y >= height_) return;
-        scan(row_bits(y), 1, std::max(x0, 0), std::min(x1, width_ - 1), fn);
-    }
     // Calls fn(a, b) for each run [a, b) of solid cells of row y within [x0, x1),
     // left to right (0 <= y < height, 0 <= x0, x1 <= width).
     template <class Fn>
     void for_each_solid_run(int y, int x0, int x1, Fn&& fn) const {
         for_each_set_run(row_bits(y), x0, x1, fn);
-    }
-    // Calls fn(y) for each solid cell (x, y) with y0 <= y <= y1, in increasing y.
-    template <class Fn>
-    void for_each_solid_in_column(int x, int y0, int y1, Fn&& fn) const {
-        if (x < 0 || x >= width_) return;
-        scan(column_bits_.data() + x, static_cast<std::size_t>(width_), std::max(y0, 0), std::min(y1, height_ - 1),
-             fn);
     }
 
     // Row y's or column x's cells as a line of bits: cell v (0 <= v < size) is bit
@@ -110,24 +96,6 @@ private:
     std::uint32_t sum_at(int x, int y) const {  // obstacles in [0, x) x [0, y)
         return table_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_ + 1) +
                       static_cast<std::size_t>(x)];
-    }
-    // The set bits a..b (inclusive) of a line of bits whose word k is w[k * stride],
-    // in order.
-    template <class Fn>
-    static void scan(const std::uint64_t* w, std::size_t stride, int a, int b, Fn& fn) {
-        if (a > b) return;
-        std::size_t k = static_cast<std::size_t>(a) >> 6;
-        const std::size_t last = static_cast<std::size_t>(b) >> 6;
-        std::uint64_t word = w[k * stride] & (~std::uint64_t{0} << (a & 63));
-        for (;;) {
-            if (k == last) word &= ~std::uint64_t{0} >> (63 - (b & 63));
-            while (word != 0) {
-                fn(static_cast<int>((k << 6) + static_cast<std::size_t>(__builtin_ctzll(word))));
-                word &= word - 1;
-            }
-            if (k == last) return;
-            word = w[++k * stride];
-        }
     }
 
     int width_;

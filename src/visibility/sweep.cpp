@@ -244,7 +244,7 @@ Window blocked(SweepModel model, std::int64_t c, std::int64_t k) {
 struct SweepLists {
     std::vector<Window> windows, next;
     std::vector<WindowPixels> pixels, next_pixels;  // windows[k]'s and next[k]'s (the centres' sweep)
-    std::vector<std::int64_t> solids;    // scratch for cut() and cover_step()
+    std::vector<std::int64_t> solids;    // scratch for cover_step()
 };
 
 class OctantSweep {
@@ -283,14 +283,7 @@ public:
         if (j_hi_ < j_lo_) return;  // the targets lie beside this octant
         sweep();
         // What the steps counted and the box of the runs they emitted, once.
-        total_.steps += counts_.steps;
-        total_.windows += counts_.windows;
-        total_.runs += counts_.runs;
-        total_.cells += counts_.cells;
-        total_.walks += counts_.walks;
-        total_.walk_steps += counts_.walk_steps;
-        total_.pixels += counts_.pixels;
-        total_.farthest_d2 = std::max(total_.farthest_d2, counts_.farthest_d2);
+        total_ += counts_;
         if (first_i_ < 0) return;
         const int ia = o_.transposed ? o_.y(light_, first_i_, 0) : o_.x(light_, first_i_, 0);
         const int ib = o_.transposed ? o_.y(light_, last_i_, 0) : o_.x(light_, last_i_, 0);
@@ -393,8 +386,10 @@ private:
         //     ray's slope, lit when only its upper end is;
         //   - in between rounding could go either way: the walk decides.
         const auto drift = [this, i](std::int64_t j) {
-            // The diagonal, where g = i and e = 2e-8 < 8e-8 by far, needs no gcd: it
-            // ends every step of the window that reaches it.
+            // The diagonal, where g = i, needs no gcd: each of its corners is one
+            // step from the last (n = 2, not i + j: the snap puts the walk back on the
+            // line at every one), and e = 2e-8 lies below 8e-8 by far more than two
+            // steps' rounding. It ends every step of the window that reaches it.
             if (j == i) return Drift::none;
             // In units of 1e-8 / (g i): e and the tolerance.
             const std::int64_t g = std::gcd(i, j), e = 2 * j * (i - j + g), tolerance = 8 * g * i;
@@ -755,12 +750,16 @@ Quadrant light_if_clear(const ObstacleMap& obstacles, PixelLocation light, int s
     if (x0 >= x1 || y0 >= y1) return Quadrant::beside;
     // Local row y (Y = light.y + sy y) of the grown quarter disc spans local x (X =
     // light.x + sx x) from -1 to one past the end of disc row max(y - 1, 0), the
-    // reach's half-width there, stepped down as y grows.
+    // reach's half-width there, stepped down as y grows; the quadrant's pixels in
+    // `box` end at local x_far and y_far, and so does what their walks test.
+    const int x_far = sx > 0 ? x1 - 1 - light.x : light.x - x0;
+    const int y_far = sy > 0 ? y1 - 1 - light.y : light.y - y0;
     std::int64_t half = reach;
-    for (std::int64_t y = -1; y <= reach + 1; ++y) {
+    for (std::int64_t y = -1; y <= y_far + 1; ++y) {
         const std::int64_t above = std::max<std::int64_t>(y - 1, 0);
         while (half * half > max_d2 - above * above) --half;
-        const int row = light.y + sy * static_cast<int>(y), end = static_cast<int>(half) + 1;
+        const int row = light.y + sy * static_cast<int>(y);
+        const int end = static_cast<int>(std::min<std::int64_t>(half, x_far)) + 1;
         if (row < 0 || row >= obstacles.height()) continue;
         const int a = std::max(sx > 0 ? light.x - 1 : light.x - end, 0);
         const int b = std::min(sx > 0 ? light.x + end + 1 : light.x + 2, obstacles.width());

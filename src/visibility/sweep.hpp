@@ -70,6 +70,20 @@ struct SweepCounts {
     // twice counts twice), and the largest d^2 among them (-1: none).
     std::uint64_t pixels = 0;
     std::int64_t farthest_d2 = -1;
+
+    // Adds another sweep's (or octant's) counts to these.
+    SweepCounts& operator+=(const SweepCounts& o) {
+        steps += o.steps;
+        windows += o.windows;
+        runs += o.runs;
+        cells += o.cells;
+        walks += o.walks;
+        walk_steps += o.walk_steps;
+        clear_quadrants += o.clear_quadrants;
+        pixels += o.pixels;
+        farthest_d2 = std::max(farthest_d2, o.farthest_d2);
+        return *this;
+    }
 };
 
 // One bit per pixel of a box, row-major: which pixels a light reaches.

@@ -40,6 +40,25 @@ int compare(const detail::ObstacleMap& map, PixelLocation light, detail::Box tar
                                                             std::int64_t{y - light.y} * (y - light.y));
         }
     }
+    // Readers skip what lies outside set_bounds(): it must hold every pixel set, and
+    // (as each run's box is added) no more than their bounding box.
+    detail::Box bounds{.x0 = box.x1, .y0 = box.y1, .x1 = box.x0, .y1 = box.y0};
+    for (int y = box.y0; y < box.y1; ++y) {
+        for (int x = box.x0; x < box.x1; ++x) {
+            if (!mask.test(x, y)) continue;
+            bounds = {.x0 = std::min(bounds.x0, x), .y0 = std::min(bounds.y0, y), .x1 = std::max(bounds.x1, x + 1),
+                      .y1 = std::max(bounds.y1, y + 1)};
+        }
+    }
+    const detail::Box said = mask.set_bounds();
+    const bool same_bounds = bounds.empty() ? said.empty()
+                                            : said.x0 == bounds.x0 && said.y0 == bounds.y0 && said.x1 == bounds.x1 &&
+                                                  said.y1 == bounds.y1;
+    if (!same_bounds && bad++ < 5) {
+        ADD_FAILURE() << what << ": set_bounds() [" << said.x0 << ", " << said.x1 << ") x [" << said.y0 << ", "
+                      << said.y1 << "), the set pixels' [" << bounds.x0 << ", " << bounds.x1 << ") x [" << bounds.y0
+                      << ", " << bounds.y1 << ")";
+    }
     if (counts.pixels - before.pixels < set) {
         if (bad++ < 5) {
             ADD_FAILURE() << what << ": counted " << counts.pixels - before.pixels << " pixels set, the mask holds "
@@ -62,10 +81,10 @@ int compare(const detail::ObstacleMap& map, PixelLocation light, detail::Box tar
             if (map.solid(x, y)) continue;  // solid pixels shade to black whatever the mask says
             bool want;
             if (model == SweepModel::course) {
-                want = course_visible(light, {x, y}, solid);
+                want = course_visible(light, {.x = x, .y = y}, solid);
             } else {
                 detail::VisibilityCounts vc;
-                want = detail::exact_visible(map, light, {x, y}, vc);
+                want = detail::exact_visible(map, light, {.x = x, .y = y}, vc);
             }
             if (mask.test(x, y) != want) {
                 if (bad++ < 5) {
@@ -99,7 +118,7 @@ void random_scenes(SweepModel model, std::uint64_t seed, int count) {
             detail::SweepCounts counts;
             const std::string what = "scene " + std::to_string(n) + " (" + std::to_string(w) + "x" +
                                      std::to_string(h) + ", " + std::to_string(density) + "% solid)";
-            ASSERT_EQ(compare(map, {lx, ly}, targets, max_d2, model, counts, what), 0);
+            ASSERT_EQ(compare(map, {.x = lx, .y = ly}, targets, max_d2, model, counts, what), 0);
         }
     }
 }
@@ -144,10 +163,22 @@ TEST(Sweep, AQuadrantWithNoObstacleNearIsLitWithoutASweep) {
             detail::SweepCounts counts;
             const std::string what = "obstacle (" + std::to_string(c.obstacle.x) + ", " +
                                      std::to_string(c.obstacle.y) + ")";
-            ASSERT_EQ(compare(map, {20, 20}, map.bounds(), 100, model, counts, what), 0);
+            ASSERT_EQ(compare(map, {.x = 20, .y = 20}, map.bounds(), 100, model, counts, what), 0);
             EXPECT_EQ(counts.clear_quadrants, c.clear) << what;
             EXPECT_EQ(counts.steps > 0, c.clear < 4) << what << ": only the other quadrants are swept";
         }
+        // Targets of columns 20-22 only (an engine's region): the quadrants' pixels
+        // there end at local x = 2 (x = 0 going left), and so does what their walks
+        // test. An obstacle at (28, 22), local (8, 2) of (+, +), is then clear of
+        // every quadrant, though the disc's row 2 (grown) runs to x = 10.
+        Image scene(41, 41, kWhite);
+        scene.at(0, 0) = kBlack;
+        scene.at(28, 22) = kBlack;
+        const detail::ObstacleMap map(scene);
+        detail::SweepCounts counts;
+        const detail::Box columns{.x0 = 20, .y0 = 0, .x1 = 23, .y1 = 41};
+        ASSERT_EQ(compare(map, {.x = 20, .y = 20}, columns, 100, model, counts, "columns 20-22"), 0);
+        EXPECT_EQ(counts.clear_quadrants, 4u) << "columns 20-22: an obstacle beyond the targets' columns";
     }
 }
 
@@ -173,7 +204,7 @@ TEST(Sweep, CourseEqualsTheWalkWhereRaysPassLatticeCorners) {
             }
         }
         const detail::ObstacleMap map(scene);
-        const PixelLocation light{left + rng.between(0, w - 1), rng.between(0, h - 1)};
+        const PixelLocation light{.x = left + rng.between(0, w - 1), .y = rng.between(0, h - 1)};
         detail::SweepCounts counts;
         const detail::Box pattern{.x0 = left, .y0 = 0, .x1 = left + w, .y1 = h};
         ASSERT_EQ(compare(map, light, pattern, std::int64_t{w} * w + std::int64_t{h} * h, SweepModel::course, counts,
@@ -197,7 +228,7 @@ TEST(Sweep, CourseEqualsTheWalkWhereRaysPassLatticeCorners) {
 TEST(Sweep, ACornerWhereRoundingCouldDecideIsWalked) {
     for (const int left : {0, 4100}) {
         Image scene(left + 200, 120, kWhite);
-        const PixelLocation light{left + 10, 10};
+        const PixelLocation light{.x = left + 10, .y = 10};
         scene.at(light.x + 21, light.y + 16) = kBlack;
         const detail::ObstacleMap map(scene);
         detail::SweepCounts counts;
@@ -215,12 +246,38 @@ TEST(Sweep, ACornerWhereRoundingCouldDecideIsWalked) {
     }
 }
 
+// Where the rounding could reach the drift itself, the walk could run ahead of
+// the line rather than behind it: the walk decides, however far e lies below the
+// tolerance. A solid cell on the light's row at local (1400, 0) blocks the slopes
+// (0, 1/1400): the ray to pixel (2800, 2) (g = 2) passes its corner (1400, 1) and
+// arrives e = 2e-8 (2 / 2800) (2798 / 2 + 1) = 2e-8 short, 6e-8 below the
+// tolerance. Over n = 2802 steps the bound is 4 (2806) (2^-50 + 2^(k - 52)): 1.02e-8
+// in an image under 4,096 pixels (k = 12), where the sweep decides the pixel (lit:
+// passed diagonally), and 2.04e-8 >= e under 8,192 (k = 13), where it is walked.
+// The cell lies on the light's row, so the octants on both sides of it see it:
+// the same holds for pixel (2800, -2). Both scenes are checked against the walk,
+// on the pixels around the two rays.
+TEST(Sweep, ACornerWhereRoundingCouldReachTheDriftIsWalked) {
+    for (const int width : {3000, 4300}) {
+        Image scene(width, 40, kWhite);
+        const PixelLocation light{.x = 10, .y = 10};
+        scene.at(light.x + 1400, light.y) = kBlack;
+        const detail::ObstacleMap map(scene);
+        detail::SweepCounts counts;
+        const detail::Box around{.x0 = light.x + 2795, .y0 = light.y - 3, .x1 = light.x + 2806, .y1 = light.y + 8};
+        ASSERT_EQ(compare(map, light, around, std::int64_t{3000} * 3000, SweepModel::course, counts,
+                          "width " + std::to_string(width)),
+                  0);
+        EXPECT_EQ(counts.walks, width > 4096 ? 2u : 0u) << "width " << width << ": pixels (2800, 2) and (2800, -2)";
+    }
+}
+
 // Every obstacle pattern of a 3 x 3 block, at every offset of a 9 x 9 scene, seen
 // from its centre and from a corner: all 512 x 49 scenes, every pixel, both models.
 TEST(Sweep, EveryPatternOfABlockAtEveryOffset) {
     const int step = hard::kDivisor;  // under a sanitizer every 8th pattern
     for (const SweepModel model : {SweepModel::course, SweepModel::exact}) {
-        for (const PixelLocation light : {PixelLocation{4, 4}, PixelLocation{0, 0}}) {
+        for (const PixelLocation light : {PixelLocation{.x = 4, .y = 4}, PixelLocation{.x = 0, .y = 0}}) {
             for (int pattern = 0; pattern < 512; pattern += step) {
                 for (int oy = 0; oy <= 6; ++oy) {
                     for (int ox = 0; ox <= 6; ++ox) {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <utility>
@@ -106,9 +107,12 @@ TEST(ObstacleMap, ActiveBoxesHoldTheirCellsGrownByTwo) {
 }
 
 // Boxes that start and end anywhere in a word, in rows whose last word is whole or
-// not: parts of words are read whole (64 at once) where the word and the two bytes
-// after it lie in the image, else sixteen or one at a time.
+// not: parts of words are read whole (64 at once, where the CPU has AVX-512BW and
+// BMI2) where the word and the two bytes after it lie in the image, else sixteen or
+// one at a time. Cells beyond the grown box read as open (the map marks only its
+// areas), and any() says whether some cell of them is solid.
 TEST(ObstacleMap, RandomActiveBoxesHoldTheirCells) {
+    if (!ObstacleMap::wide_vectorised()) std::cout << "note: no AVX-512BW and BMI2 here: parts of words are read 16 at a time\n";
     std::mt19937 rng(20261222);
     for (const int width : {64, 65, 128, 150, 200}) {
         const int height = 40;
@@ -121,10 +125,17 @@ TEST(ObstacleMap, RandomActiveBoxesHoldTheirCells) {
             const ObstacleMap map(scene, {b});
             const Box grown = Box{.x0 = b.x0 - 2, .y0 = b.y0 - 2, .x1 = b.x1 + 2, .y1 = b.y1 + 2}.intersect(
                 Box{.x0 = 0, .y0 = 0, .x1 = width, .y1 = height});
-            for (int y = grown.y0; y < grown.y1; ++y)
-                for (int x = grown.x0; x < grown.x1; ++x)
-                    ASSERT_EQ(map.solid(x, y), is_obstacle(scene.at(x, y)))
-                        << "width " << width << ", box " << n << ", at " << x << ", " << y;
+            bool any = false;
+            for (int y = 0; y < height; ++y) {
+                for (int x = 0; x < width; ++x) {
+                    const bool inside = x >= grown.x0 && x < grown.x1 && y >= grown.y0 && y < grown.y1;
+                    const bool want = inside && is_obstacle(scene.at(x, y));
+                    any = any || want;
+                    ASSERT_EQ(map.solid(x, y), want) << "width " << width << ", box " << n << ", at " << x << ", "
+                                                     << y << (inside ? "" : " (outside the grown box)");
+                }
+            }
+            EXPECT_EQ(map.any(), any) << "width " << width << ", box " << n;
         }
     }
 }
