@@ -29,25 +29,19 @@ int compare(const detail::ObstacleMap& map, PixelLocation light, detail::Box tar
     const detail::Box box = targets.intersect(map.bounds());
     int bad = 0;
     // What the counts say the mask holds (kernel.cpp sets up rule 2 only that far):
-    // at least its pixels, and exactly its farthest d^2.
+    // at least its pixels, and exactly its farthest d^2. Readers skip what lies
+    // outside set_bounds(): it must hold every pixel set, and (as each run's box is
+    // added) no more than their bounding box.
     std::uint64_t set = 0;
     std::int64_t farthest = -1;
+    detail::Box bounds;
     for (int y = box.y0; y < box.y1; ++y) {
         for (int x = box.x0; x < box.x1; ++x) {
             if (!mask.test(x, y)) continue;
             ++set;
             farthest = std::max<std::int64_t>(farthest, std::int64_t{x - light.x} * (x - light.x) +
                                                             std::int64_t{y - light.y} * (y - light.y));
-        }
-    }
-    // Readers skip what lies outside set_bounds(): it must hold every pixel set, and
-    // (as each run's box is added) no more than their bounding box.
-    detail::Box bounds{.x0 = box.x1, .y0 = box.y1, .x1 = box.x0, .y1 = box.y0};
-    for (int y = box.y0; y < box.y1; ++y) {
-        for (int x = box.x0; x < box.x1; ++x) {
-            if (!mask.test(x, y)) continue;
-            bounds = {.x0 = std::min(bounds.x0, x), .y0 = std::min(bounds.y0, y), .x1 = std::max(bounds.x1, x + 1),
-                      .y1 = std::max(bounds.y1, y + 1)};
+            bounds = bounds.unite(detail::Box{.x0 = x, .y0 = y, .x1 = x + 1, .y1 = y + 1});
         }
     }
     const detail::Box said = mask.set_bounds();
