@@ -103,7 +103,7 @@ FalloffSteps::FalloffSteps(Color color, double strength, std::int64_t max_d2) {
     const double width = strength / (kBucketsPerStep * static_cast<double>(std::max<std::int64_t>(levels(color), 1)));
     while (shift_ < 62 && static_cast<double>(std::int64_t{2} << shift_) <= width) ++shift_;
     while ((top >> shift_) >= kMostBuckets) ++shift_;
-    first_.resize(static_cast<std::size_t>(top >> shift_) + 1);
+    first_ = ZeroedArray<std::uint16_t>(static_cast<std::size_t>(top >> shift_) + 1);
     assert(last_.size() <= 65536);  // 3 x 255 levels and black at most: first_'s indices fit
     // Step i starts bucket b when last_[i - 1] < b << shift_ <= last_[i].
     std::size_t b = 0;
@@ -113,8 +113,7 @@ FalloffSteps::FalloffSteps(Color color, double strength, std::int64_t max_d2) {
                                     ? first_.size()
                                     : static_cast<std::size_t>(last >> shift_) + 1;
         if (end > b) {
-            const auto at = [&](std::size_t k) { return first_.begin() + static_cast<std::ptrdiff_t>(k); };
-            std::fill(at(b), at(end), static_cast<std::uint16_t>(i));
+            std::fill(first_.data() + b, first_.data() + end, static_cast<std::uint16_t>(i));
             b = end;
         }
     }

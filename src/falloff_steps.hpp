@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "raycaster/color.hpp"
+#include "raycaster/zeroed_array.hpp"
 
 namespace raycaster::detail {
 
@@ -61,7 +62,7 @@ private:
     // first_[b]: the step of d^2 = b << shift_, for the buckets of d^2 up to max_d2:
     // a pixel's step is found without a cursor carried from the pixel before (see
     // kernel.cpp, add_runs).
-    std::vector<std::uint16_t> first_;
+    ZeroedArray<std::uint16_t> first_;  // zeroed_array.hpp: a worker's freed pages are kept for the next render
     int shift_ = 0;
 };
 

@@ -152,7 +152,7 @@ struct KernelPlan final : LightSetup {
     // Course shading of lit runs: rule 2 by d^2 (for d2 <= max_d2, and one black
     // entry after them), or the steps (the kernel's shared ones or own_steps), or
     // neither: exp() per pixel.
-    std::vector<Color> by_d2;
+    ZeroedArray<Color> by_d2;
     const FalloffSteps* steps = nullptr;
     std::optional<FalloffSteps> own_steps;
 };
@@ -340,7 +340,7 @@ std::unique_ptr<const LightSetup> LightKernel::plan_for(const PreparedLight& pre
     switch (path) {
         case Rule2Path::table:
             // One entry more, so that the runs may read each entry as four bytes.
-            plan->by_d2.resize(static_cast<std::size_t>(lit_d2) + 2);
+            plan->by_d2 = ZeroedArray<Color>(static_cast<std::size_t>(lit_d2) + 2);
             if (shared) {
                 contributions(light.color, shared->falloff.data(), plan->by_d2.size() - 1, plan->by_d2.data());
                 break;

@@ -16,9 +16,29 @@ namespace {
 // Measured on this project's VM (AMD EPYC, 2026-12-17; a 4 MiB block touched once
 // per 4 KiB): a first write to a 4 KiB page costs 11 us, a whole huge page 180 us,
 // so a huge page is cheaper as soon as 16 of its 512 small pages would be
-// touched. Blocks from kHugeFrom up are therefore whole huge pages; below, calloc.
+// touched. Blocks from kHugeFrom up are therefore whole huge pages.
 constexpr std::size_t kHugeFrom = std::size_t{64} << 10;
 constexpr std::size_t kHuge = std::size_t{2} << 20;  // x86-64's transparent huge page
+// Blocks from kPageFrom up to kHugeFrom are page blocks: whole 4 KiB pages from
+// malloc that the thread which allocated one keeps when it frees it (ThreadPages).
+// Why: glibc gives a thread's free memory back to the kernel (madvise) once more
+// than 128 KiB of it lies at the top of the thread's heap, and a worker frees its
+// per-light blocks (a sweep's masks, a table by d^2, the steps' buckets) at the end
+// of every render, so the next render took every page again as a fault. On
+// large.png with 8 lights of 1e5, rendered again and again by a program that
+// leaves glibc's defaults, two threads took 942 us against 987 on one (AMD EPYC,
+// 2 vCPUs, 2026-12-24). Smaller blocks come from calloc: a render's few never add
+// up to what glibc trims.
+constexpr std::size_t kPageFrom = std::size_t{4} << 10;
+constexpr std::size_t kPage = std::size_t{4} << 10;
+// A page block starts with a header: the thread that allocated it, and the
+// block's length. 64 bytes, so that what follows is aligned as malloc's blocks are.
+struct PageHeader {
+    const void* thread;
+    std::size_t length;
+};
+constexpr std::size_t kPageHeader = 64;
+static_assert(sizeof(PageHeader) <= kPageHeader);
 
 constexpr std::size_t round_up(std::size_t n, std::size_t to) { return (n + to - 1) / to * to; }
 
@@ -76,17 +96,99 @@ BlockCache& cache() {
     return *c;
 }
 
+// The page blocks this thread allocated and then freed, kept for its own next
+// allocations of the same length. Only its own: their lines are still in this
+// core's cache (with one list for all threads, a block freed by one went to the
+// other, and two threads rendering large_dense.png took 90 us against 78, large.png
+// 610 against 587, in tools/benchmark's pairing). A block that another thread
+// frees (the lights' shared steps, a setup the column engine shares) goes back to
+// malloc, which returns it to its own thread's heap. No lock. Plain data, so that
+// it can still be read after the thread's destructors ran (`closed`: blocks freed
+// then go back to malloc).
+struct ThreadPages {
+    static constexpr std::size_t kMostKept = 32;  // 2 MiB at most
+    struct Block {
+        void* base;
+        std::size_t length;
+    };
+    Block blocks[kMostKept];
+    std::size_t count;
+    bool closed;
+
+    void* take(std::size_t length) {
+        for (std::size_t i = count; i-- > 0;) {  // the most recently kept first
+            if (blocks[i].length != length) continue;
+            void* base = blocks[i].base;
+            std::copy(blocks + i + 1, blocks + count, blocks + i);  // keeps the others in order
+            --count;
+            return base;
+        }
+        return nullptr;
+    }
+    void keep(void* base, std::size_t length);
+};
+constinit thread_local ThreadPages t_pages{};
+
+// Frees the thread's kept page blocks as it ends (a thread_local's destructor,
+// registered by its first use in keep()), and closes its list.
+struct ThreadPagesCloser {
+    ~ThreadPagesCloser() {
+        for (std::size_t i = 0; i < t_pages.count; ++i) std::free(t_pages.blocks[i].base);
+        t_pages.count = 0;
+        t_pages.closed = true;
+    }
+};
+thread_local ThreadPagesCloser t_pages_closer;
+
+void ThreadPages::keep(void* base, std::size_t length) {
+    if (closed) {
+        std::free(base);
+        return;
+    }
+    static_cast<void>(&t_pages_closer);
+    if (count == kMostKept) {  // the least recently kept block makes room
+        std::free(blocks[0].base);
+        std::copy(blocks + 1, blocks + count, blocks);
+        --count;
+    }
+    blocks[count++] = {.base = base, .length = length};
+}
+
+void* allocate_page_block(std::size_t bytes, bool clear) {
+    const std::size_t length = round_up(bytes + kPageHeader, kPage);
+    void* base = t_pages.take(length);
+    if (base) {
+        if (clear) std::memset(static_cast<char*>(base) + kPageHeader, 0, bytes);  // only what this owner may read
+    } else {
+        base = clear ? std::calloc(1, length) : std::malloc(length);
+        if (!base) throw std::bad_alloc();
+    }
+    *static_cast<PageHeader*>(base) = {.thread = &t_pages, .length = length};
+    return static_cast<char*>(base) + kPageHeader;
+}
+
+void free_page_block(void* p) noexcept {
+    void* base = static_cast<char*>(p) - kPageHeader;
+    const PageHeader header = *static_cast<const PageHeader*>(base);
+    if (header.thread == &t_pages) {
+        t_pages.keep(base, header.length);
+    } else {
+        std::free(base);
+    }
+}
+
 }  // namespace
 
 namespace {
 
 void* allocate(std::size_t bytes, bool clear) {
-    if (bytes < kHugeFrom) {
+    if (bytes < kPageFrom) {
         const std::size_t n = std::max<std::size_t>(bytes, 1);
         void* p = clear ? std::calloc(1, n) : std::malloc(n);
         if (!p) throw std::bad_alloc();
         return p;
     }
+    if (bytes < kHugeFrom) return allocate_page_block(bytes, clear);
     if (bytes > SIZE_MAX - 2 * kHuge) throw std::bad_alloc();
     // Map a huge page more than needed and trim both ends, so that the block
     // starts on a huge-page boundary and is whole huge pages.
@@ -113,8 +215,12 @@ void* allocate_uninitialized(std::size_t bytes) { return allocate(bytes, false);
 
 void free_zeroed(void* p, std::size_t bytes) noexcept {
     if (!p) return;
-    if (bytes < kHugeFrom) {
+    if (bytes < kPageFrom) {
         std::free(p);
+        return;
+    }
+    if (bytes < kHugeFrom) {
+        free_page_block(p);
         return;
     }
     const std::size_t length = round_up(bytes, kHuge);

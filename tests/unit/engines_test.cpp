@@ -17,6 +17,8 @@
 #include "raycaster/render.hpp"
 #include "test_support.hpp"
 
+#include <sys/resource.h>
+
 namespace raycaster {
 namespace {
 
@@ -446,6 +448,53 @@ TEST(RenderArguments, StatsCountThreads) {
     EXPECT_EQ(stats.threads, 3);
     render(scene, lights, {.engine = Engine::sequential, .max_threads = 8}, &stats);
     EXPECT_EQ(stats.threads, 0);
+}
+
+// Minor page faults of this process so far.
+long page_faults() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return usage.ru_minflt;
+}
+
+TEST(RenderMemory, RenderingAgainOnTwoThreadsFaultsInNoNewPages) {
+    // A worker frees its lights' masks and tables at the end of every render; glibc
+    // gives a thread's free memory back to the kernel once more than 128 KiB of it
+    // lies at the top of its heap, and the next render would take each of those
+    // pages again as a fault (about 11 us apiece on a VM: two threads were no
+    // faster than one). The library keeps such blocks (zeroed_array.hpp), for
+    // whichever thread needs one next. Two scenes with walls, 8 lights of 1e5 on
+    // 2 threads: before, 400 x 400 took 57 faults a render on the light engine,
+    // 300 x 300 (each light of its own strength: steps of its own) 12 on the column
+    // engine. After 10 renders to warm up, 10 more may fault a few pages (a stack
+    // growing, say), not a page per block per render.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "a sanitizer's allocator holds freed blocks back from reuse: every render takes new pages";
+#else
+    for (const int size : {400, 300}) {
+        Image scene(size, size, Color{.r = 180, .g = 190, .b = 200});
+        for (int i = 0; i < size; ++i) {
+            if (i % 50 < 30) {
+                scene.at(100, i) = kBlack;
+                scene.at(i, 200) = kBlack;
+            }
+        }
+        std::vector<Light> lights;
+        for (int k = 0; k < 8; ++k) {
+            const int step = size / 9;
+            lights.push_back({.color = kWhite,
+                              .strength = size == 400 ? 1e5 : 1e5 + k,
+                              .position = {.x = 25 + step * k, .y = 15 + step * k}});
+        }
+        for (const Engine engine : {Engine::lights, Engine::columns}) {
+            const RenderOptions options{.engine = engine, .max_threads = 2};
+            for (int warm = 0; warm < 10; ++warm) render(scene, lights, options);
+            const long before = page_faults();
+            for (int again = 0; again < 10; ++again) render(scene, lights, options);
+            EXPECT_LE(page_faults() - before, 16) << size << " x " << size << ", " << engine_name(engine);
+        }
+    }
+#endif
 }
 
 }  // namespace

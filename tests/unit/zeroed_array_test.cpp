@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <thread>
+#include <vector>
 #include <utility>
 
 #include "raycaster/image.hpp"
@@ -64,6 +67,67 @@ TEST(ZeroedArray, ABlockWrittenByAnUninitialisedOwnerIsClearedForTheNext) {
     const ZeroedArray<std::uint8_t> a(400'000);
     EXPECT_EQ(static_cast<const void*>(a.data()), raw);
     EXPECT_TRUE(all_zero(a));
+}
+
+TEST(ZeroedArray, APageBlockIsKeptByTheThreadThatFreedIt) {
+    // 20,000 and 17,000 bytes are both five 4 KiB pages: the second array gets the
+    // first's block back, cleared, on the thread that freed it. Another thread
+    // cannot have it while it is kept (malloc does not hand out a block it still
+    // counts as in use), and gets it once it is no longer kept.
+    const std::uint8_t* first = nullptr;
+    {
+        ZeroedArray<std::uint8_t> a(20'000);
+        std::memset(a.data(), 0xAB, a.size());
+        first = a.data();
+    }
+    const std::uint8_t* elsewhere = nullptr;
+    std::thread([&] {
+        const ZeroedArray<std::uint8_t> other(17'000);
+        elsewhere = other.data();
+    }).join();
+    EXPECT_NE(elsewhere, first);
+    ZeroedArray<std::uint8_t> b(17'000);
+    EXPECT_EQ(b.data(), first);
+    EXPECT_TRUE(all_zero(b));
+    // A block of another length (six pages) is not that one.
+    std::memset(b.data(), 0xCD, b.size());
+    const ZeroedArray<std::uint8_t> c(24'000);
+    EXPECT_NE(c.data(), first);
+    EXPECT_TRUE(all_zero(c));
+}
+
+TEST(ZeroedArray, APageBlockFreedByAnotherThreadIsNotKeptThere) {
+    // Made here and freed on another thread, the block goes back to malloc, not to
+    // the other thread's list: that thread's next array of the same length is
+    // another block (and zero).
+    auto made_here = std::make_unique<ZeroedArray<std::uint8_t>>(20'000);
+    const std::uint8_t* first = made_here->data();
+    const std::uint8_t* next_there = nullptr;
+    bool zero = false;
+    std::thread([&] {
+        made_here.reset();
+        const ZeroedArray<std::uint8_t> there(20'000);
+        next_there = there.data();
+        zero = all_zero(there);
+    }).join();
+    EXPECT_NE(next_there, first);
+    EXPECT_TRUE(zero);
+}
+
+TEST(ZeroedArray, AThreadFreesTheBlocksItKeptWhenItEnds) {
+    // Run under the address sanitizer's leak check, a kept block that outlived its
+    // thread would be reported; here, the blocks are written after the thread's
+    // first arrays are gone, so that a block handed out twice would show.
+    std::thread([] {
+        for (int round = 0; round < 3; ++round) {
+            std::vector<ZeroedArray<std::uint32_t>> arrays;
+            for (std::size_t n = 1'024; n < 16'384; n += 1'000) arrays.emplace_back(n);
+            for (auto& a : arrays) {
+                EXPECT_TRUE(std::all_of(a.data(), a.data() + a.size(), [](std::uint32_t v) { return v == 0; }));
+                std::fill(a.data(), a.data() + a.size(), 0xFFFFFFFFu);
+            }
+        }
+    }).join();
 }
 
 TEST(ZeroedArray, CopiesAndMoves) {
