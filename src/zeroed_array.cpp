@@ -26,9 +26,9 @@ constexpr std::size_t kHuge = std::size_t{2} << 20;  // x86-64's transparent hug
 // per-light blocks (a sweep's masks, a table by d^2, the steps' buckets) at the end
 // of every render, so the next render took every page again as a fault. On
 // large.png with 8 lights of 1e5, rendered again and again by a program that
-// leaves glibc's defaults, two threads took 942 us against 987 on one (AMD EPYC,
-// 2 vCPUs, 2026-12-24). Smaller blocks come from calloc: a render's few never add
-// up to what glibc trims.
+// leaves glibc's defaults, two threads took 953-969 us against 984-992 on one (AMD
+// EPYC, 2 vCPUs, 2026-12-24; 537-548 us against 976-982 with the blocks kept).
+// Smaller blocks come from calloc: a render's few never add up to what glibc trims.
 constexpr std::size_t kPageFrom = std::size_t{4} << 10;
 constexpr std::size_t kPage = std::size_t{4} << 10;
 // A page block starts with a header: the thread that allocated it, and the
@@ -99,8 +99,8 @@ BlockCache& cache() {
 // The page blocks this thread allocated and then freed, kept for its own next
 // allocations of the same length. Only its own: their lines are still in this
 // core's cache (with one list for all threads, a block freed by one went to the
-// other, and two threads rendering large_dense.png took 90 us against 78, large.png
-// 610 against 587, in tools/benchmark's pairing). A block that another thread
+// other, and two threads rendering large_dense.png took 90-92 us against 78-79,
+// large.png 608-612 against 587, in `timing`'s pairs). A block that another thread
 // frees (the lights' shared steps, a setup the column engine shares) goes back to
 // malloc, which returns it to its own thread's heap. No lock. Plain data, so that
 // it can still be read after the thread's destructors ran (`closed`: blocks freed
