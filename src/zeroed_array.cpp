@@ -31,11 +31,10 @@ constexpr std::size_t kHuge = std::size_t{2} << 20;  // x86-64's transparent hug
 // Smaller blocks come from calloc: a render's few never add up to what glibc trims.
 constexpr std::size_t kPageFrom = std::size_t{4} << 10;
 constexpr std::size_t kPage = std::size_t{4} << 10;
-// A page block starts with a header: the thread that allocated it, and the
-// block's length. 64 bytes, so that what follows is aligned as malloc's blocks are.
+// A page block starts with a header naming the thread that allocated it, 64 bytes
+// long, so that what follows is aligned as malloc's blocks are.
 struct PageHeader {
     const void* thread;
-    std::size_t length;
 };
 constexpr std::size_t kPageHeader = 64;
 static_assert(sizeof(PageHeader) <= kPageHeader);
@@ -48,14 +47,17 @@ constexpr std::size_t round_up(std::size_t n, std::size_t to) { return (n + to -
 // (about 60 us per 2 MiB here), a fresh one a fault per huge page (180 us).
 // Bounded, and small, because kept blocks stay resident: with 32 MiB blocks kept, a
 // 4096 x 4096 render on the column engine peaked 50 MB higher (its two 25 MB
-// buffers stayed mapped while the caller copied the image).
+// buffers stayed mapped while the caller copied the image). It also holds page
+// blocks that a thread freed but another had made (see ThreadPages), bounded by
+// count too, so that a search of the list stays short.
 class BlockCache {
 public:
     static constexpr std::size_t kLargestKept = std::size_t{8} << 20;
     static constexpr std::size_t kMostKept = std::size_t{32} << 20;
+    static constexpr std::size_t kMostPageBlocksKept = 64;
 
     // Room for every block the cache may hold, so that keep() never allocates.
-    BlockCache() { blocks_.reserve(kMostKept / kHuge); }
+    BlockCache() { blocks_.reserve(kMostKept / kHuge + kMostPageBlocksKept); }
 
     // A cached block of exactly `length` bytes, the most recently kept one (its
     // pages are the likeliest still in cache), or null.
@@ -66,6 +68,7 @@ public:
             void* p = blocks_[i].p;
             blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(i));  // keeps the others in order
             kept_ -= length;
+            if (length < kHuge) --page_blocks_;
             return p;
         }
         return nullptr;
@@ -73,10 +76,12 @@ public:
     // True when the cache took the block.
     bool keep(void* p, std::size_t length) {
         if (length > kLargestKept) return false;
+        const bool page_block = length < kHuge;
         const std::lock_guard lock(mutex_);
-        if (kept_ + length > kMostKept) return false;
+        if (kept_ + length > kMostKept || (page_block && page_blocks_ == kMostPageBlocksKept)) return false;
         blocks_.push_back({.p = p, .length = length});
         kept_ += length;
+        if (page_block) ++page_blocks_;
         return true;
     }
 
@@ -88,6 +93,7 @@ private:
     std::mutex mutex_;
     std::vector<Block> blocks_;
     std::size_t kept_ = 0;
+    std::size_t page_blocks_ = 0;  // blocks shorter than a huge page
 };
 
 // Never destroyed: blocks freed by static destructors after main may still come back.
@@ -97,16 +103,19 @@ BlockCache& cache() {
 }
 
 // The page blocks this thread allocated and then freed, kept for its own next
-// allocations of the same length. Only its own: their lines are still in this
-// core's cache (with one list for all threads, a block freed by one went to the
-// other, and two threads rendering large_dense.png took 90-92 us against 78-79,
-// large.png 608-612 against 587, in `timing`'s pairs). A block that another thread
-// frees (the lights' shared steps, a setup the column engine shares) goes back to
-// malloc, which returns it to its own thread's heap. No lock. Plain data, so that
-// it can still be read after the thread's destructors ran (`closed`: blocks freed
-// then go back to malloc).
+// allocations of the same length, without a lock. Only its own: their lines are
+// still in this core's cache (with one list for all threads, a block freed by one
+// went to the other, and two threads rendering large_dense.png took 90-92 us
+// against 78-79, large.png 608-612 against 587, in `timing`'s pairs). A block
+// that another thread frees (the lights' shared steps, a setup the column engine
+// shares) goes to the shared cache, where a thread looks when its own list has no
+// block of the length: returned to malloc instead, such blocks grew the other
+// thread's heap past what glibc trims (two threads of the column engine, 8 lights
+// of 1e5 over 400 x 400 with walls: 4-62 faults in 380 renders, against 0-1; a
+// loop, 2026-12-24). Plain data, so that it can still be read after the thread's
+// destructors ran (`closed`: blocks freed then go back to malloc).
 struct ThreadPages {
-    static constexpr std::size_t kMostKept = 32;  // 2 MiB at most
+    static constexpr std::size_t kMostKept = 64;  // 4 MiB at most
     struct Block {
         void* base;
         std::size_t length;
@@ -147,32 +156,36 @@ void ThreadPages::keep(void* base, std::size_t length) {
     }
     static_cast<void>(&t_pages_closer);
     if (count == kMostKept) {  // the least recently kept block makes room
-        std::free(blocks[0].base);
+        if (!cache().keep(blocks[0].base, blocks[0].length)) std::free(blocks[0].base);
         std::copy(blocks + 1, blocks + count, blocks);
         --count;
     }
     blocks[count++] = {.base = base, .length = length};
 }
 
+// The length of the page block that holds `bytes`, its header included.
+std::size_t page_block_length(std::size_t bytes) { return round_up(bytes + kPageHeader, kPage); }
+
 void* allocate_page_block(std::size_t bytes, bool clear) {
-    const std::size_t length = round_up(bytes + kPageHeader, kPage);
+    const std::size_t length = page_block_length(bytes);
     void* base = t_pages.take(length);
+    if (!base) base = cache().take(length);
     if (base) {
         if (clear) std::memset(static_cast<char*>(base) + kPageHeader, 0, bytes);  // only what this owner may read
     } else {
         base = clear ? std::calloc(1, length) : std::malloc(length);
         if (!base) throw std::bad_alloc();
     }
-    *static_cast<PageHeader*>(base) = {.thread = &t_pages, .length = length};
+    *static_cast<PageHeader*>(base) = {.thread = &t_pages};
     return static_cast<char*>(base) + kPageHeader;
 }
 
-void free_page_block(void* p) noexcept {
+void free_page_block(void* p, std::size_t bytes) noexcept {
     void* base = static_cast<char*>(p) - kPageHeader;
-    const PageHeader header = *static_cast<const PageHeader*>(base);
-    if (header.thread == &t_pages) {
-        t_pages.keep(base, header.length);
-    } else {
+    const std::size_t length = page_block_length(bytes);
+    if (static_cast<const PageHeader*>(base)->thread == &t_pages) {
+        t_pages.keep(base, length);
+    } else if (!cache().keep(base, length)) {
         std::free(base);
     }
 }
@@ -211,6 +224,7 @@ void* allocate(std::size_t bytes, bool clear) {
 }  // namespace
 
 void* allocate_zeroed(std::size_t bytes) { return allocate(bytes, true); }
+std::size_t page_blocks_kept_by_this_thread() { return t_pages.count; }
 void* allocate_uninitialized(std::size_t bytes) { return allocate(bytes, false); }
 
 void free_zeroed(void* p, std::size_t bytes) noexcept {
@@ -220,7 +234,7 @@ void free_zeroed(void* p, std::size_t bytes) noexcept {
         return;
     }
     if (bytes < kHugeFrom) {
-        free_page_block(p);
+        free_page_block(p, bytes);
         return;
     }
     const std::size_t length = round_up(bytes, kHuge);

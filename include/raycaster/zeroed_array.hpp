@@ -15,10 +15,10 @@
 // their targets, docs/benchmark.md). Blocks under 64 KiB come from calloc, as
 // whole 4 KiB pages from 4 KiB up. Freed, huge blocks of up to 8 MiB are kept
 // for any thread, and page blocks by the thread that allocated them, for its own
-// next ones (zeroed_array.cpp: glibc would give a worker's freed pages back to the
-// kernel, and the next render would fault them in again). A reused block is
-// cleared with a memset over its new owner's bytes, so there the cost is per
-// byte, not per page touched.
+// next ones, or for any thread when another freed them (zeroed_array.cpp: glibc
+// would give a worker's freed pages back to the kernel, and the next render would
+// fault them in again). A reused block is cleared with a memset over its new
+// owner's bytes, so there the cost is per byte, not per page touched.
 #pragma once
 
 #include <algorithm>
@@ -38,6 +38,9 @@ void free_zeroed(void* p, std::size_t bytes) noexcept;
 // The same blocks for callers that write before they read (the PNG encoder's
 // buffers): a reused block is not cleared. Freed with free_zeroed.
 void* allocate_uninitialized(std::size_t bytes);
+// For tests: how many freed page blocks (4 KiB to 64 KiB) the calling thread keeps
+// for its own next allocations.
+std::size_t page_blocks_kept_by_this_thread();
 
 // T must be trivially copyable, and all-zero bytes must be the value a cell starts
 // with (black for Color, nothing accumulated for the kernels' cells).

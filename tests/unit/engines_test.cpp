@@ -462,12 +462,14 @@ TEST(RenderMemory, RenderingAgainOnTwoThreadsFaultsInNoNewPages) {
     // gives a thread's free memory back to the kernel once more than 128 KiB of it
     // lies at the top of its heap, and the next render would take each of those
     // pages again as a fault (about 11 us apiece on a VM: two threads were no
-    // faster than one). The library keeps such blocks (zeroed_array.hpp), for
-    // whichever thread needs one next. Two scenes with walls, 8 lights of 1e5 on
-    // 2 threads: before, 400 x 400 took 57 faults a render on the light engine,
-    // 300 x 300 (each light of its own strength: steps of its own) 12 on the column
-    // engine. After 10 renders to warm up, 10 more may fault a few pages (a stack
-    // growing, say), not a page per block per render.
+    // faster than one). The library keeps such blocks (zeroed_array.hpp). Two
+    // scenes with walls, 8 lights of 1e5 on 2 threads (300 x 300: each light of its
+    // own strength, so steps of its own). Before, the median render faulted 53
+    // pages (400 x 400, the light engine), 25 (400 x 400, columns) and 11 (300 x 300,
+    // either engine). After 10 renders to warm up, the median of 15 more may fault
+    // 2 pages at most (one render may take more: a stack growing, or, under load, a
+    // block that the other thread holds when the column engine's threads trade
+    // lights).
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
     GTEST_SKIP() << "a sanitizer's allocator holds freed blocks back from reuse: every render takes new pages";
 #else
@@ -489,9 +491,14 @@ TEST(RenderMemory, RenderingAgainOnTwoThreadsFaultsInNoNewPages) {
         for (const Engine engine : {Engine::lights, Engine::columns}) {
             const RenderOptions options{.engine = engine, .max_threads = 2};
             for (int warm = 0; warm < 10; ++warm) render(scene, lights, options);
-            const long before = page_faults();
-            for (int again = 0; again < 10; ++again) render(scene, lights, options);
-            EXPECT_LE(page_faults() - before, 16) << size << " x " << size << ", " << engine_name(engine);
+            std::vector<long> faults;
+            for (int again = 0; again < 15; ++again) {
+                const long before = page_faults();
+                render(scene, lights, options);
+                faults.push_back(page_faults() - before);
+            }
+            std::sort(faults.begin(), faults.end());
+            EXPECT_LE(faults[faults.size() / 2], 2) << size << " x " << size << ", " << engine_name(engine);
         }
     }
 #endif

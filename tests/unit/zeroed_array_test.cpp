@@ -70,16 +70,18 @@ TEST(ZeroedArray, ABlockWrittenByAnUninitialisedOwnerIsClearedForTheNext) {
 }
 
 TEST(ZeroedArray, APageBlockIsKeptByTheThreadThatFreedIt) {
-    // 20,000 and 17,000 bytes are both five 4 KiB pages: the second array gets the
-    // first's block back, cleared, on the thread that freed it. Another thread
-    // cannot have it while it is kept (malloc does not hand out a block it still
-    // counts as in use), and gets it once it is no longer kept.
+    // 20,000 and 17,000 bytes are both five 4 KiB pages with the block's header: the
+    // second array gets the first's block back, cleared, on the thread that freed
+    // it. Another thread cannot have it while it is kept (malloc does not hand out a
+    // block it still counts as in use).
+    const std::size_t kept = detail::page_blocks_kept_by_this_thread();
     const std::uint8_t* first = nullptr;
     {
         ZeroedArray<std::uint8_t> a(20'000);
         std::memset(a.data(), 0xAB, a.size());
         first = a.data();
     }
+    EXPECT_EQ(detail::page_blocks_kept_by_this_thread(), kept + 1);
     const std::uint8_t* elsewhere = nullptr;
     std::thread([&] {
         const ZeroedArray<std::uint8_t> other(17'000);
@@ -88,6 +90,7 @@ TEST(ZeroedArray, APageBlockIsKeptByTheThreadThatFreedIt) {
     EXPECT_NE(elsewhere, first);
     ZeroedArray<std::uint8_t> b(17'000);
     EXPECT_EQ(b.data(), first);
+    EXPECT_EQ(detail::page_blocks_kept_by_this_thread(), kept);
     EXPECT_TRUE(all_zero(b));
     // A block of another length (six pages) is not that one.
     std::memset(b.data(), 0xCD, b.size());
@@ -97,21 +100,25 @@ TEST(ZeroedArray, APageBlockIsKeptByTheThreadThatFreedIt) {
 }
 
 TEST(ZeroedArray, APageBlockFreedByAnotherThreadIsNotKeptThere) {
-    // Made here and freed on another thread, the block goes back to malloc, not to
-    // the other thread's list: that thread's next array of the same length is
-    // another block (and zero).
-    auto made_here = std::make_unique<ZeroedArray<std::uint8_t>>(20'000);
+    // Made here and freed on another thread, the block goes to the shared cache, not
+    // to the other thread's list; an array of its length made here next gets it,
+    // cleared (the cache hands out the block kept last; no other test here makes
+    // blocks of ten pages, which this thread's own list would give first).
+    auto made_here = std::make_unique<ZeroedArray<std::uint8_t>>(40'000);
+    std::memset(made_here->data(), 0x77, made_here->size());
     const std::uint8_t* first = made_here->data();
-    const std::uint8_t* next_there = nullptr;
-    bool zero = false;
+    std::size_t kept_there_before = 0, kept_there_after = 0;
     std::thread([&] {
+        kept_there_before = detail::page_blocks_kept_by_this_thread();
         made_here.reset();
-        const ZeroedArray<std::uint8_t> there(20'000);
-        next_there = there.data();
-        zero = all_zero(there);
+        kept_there_after = detail::page_blocks_kept_by_this_thread();
     }).join();
-    EXPECT_NE(next_there, first);
-    EXPECT_TRUE(zero);
+    EXPECT_EQ(kept_there_after, kept_there_before);
+    const std::size_t kept_here = detail::page_blocks_kept_by_this_thread();
+    const ZeroedArray<std::uint8_t> again(39'000);
+    EXPECT_EQ(again.data(), first);
+    EXPECT_EQ(detail::page_blocks_kept_by_this_thread(), kept_here);  // not from this thread's own list
+    EXPECT_TRUE(all_zero(again));
 }
 
 TEST(ZeroedArray, AThreadFreesTheBlocksItKeptWhenItEnds) {
