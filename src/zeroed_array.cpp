@@ -1,5 +1,6 @@
 #include "raycaster/zeroed_array.hpp"
 
+#include <pthread.h>
 #include <sys/mman.h>
 
 #include <algorithm>
@@ -10,8 +11,37 @@
 #include <new>
 #include <vector>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define RAYCASTER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RAYCASTER_ASAN 1
+#endif
+#endif
+#ifdef RAYCASTER_ASAN
+#include <sanitizer/asan_interface.h>
+#endif
+
 namespace raycaster::detail {
 namespace {
+
+// Under the address sanitizer, the parts of a page block its owner may not touch
+// (the header, the tail past its bytes, and all of a kept block) are poisoned, so
+// that an overrun or a use after free is still reported; elsewhere these do nothing.
+void poison(const void* p, std::size_t n) {
+#ifdef RAYCASTER_ASAN
+    ASAN_POISON_MEMORY_REGION(p, n);
+#else
+    static_cast<void>(p), static_cast<void>(n);
+#endif
+}
+void unpoison(const void* p, std::size_t n) {
+#ifdef RAYCASTER_ASAN
+    ASAN_UNPOISON_MEMORY_REGION(p, n);
+#else
+    static_cast<void>(p), static_cast<void>(n);
+#endif
+}
 
 // Measured on this project's VM (AMD EPYC, 2026-12-17; a 4 MiB block touched once
 // per 4 KiB): a first write to a 4 KiB page costs 11 us, a whole huge page 180 us,
@@ -19,15 +49,16 @@ namespace {
 // touched. Blocks from kHugeFrom up are therefore whole huge pages.
 constexpr std::size_t kHugeFrom = std::size_t{64} << 10;
 constexpr std::size_t kHuge = std::size_t{2} << 20;  // x86-64's transparent huge page
-// Blocks from kPageFrom up to kHugeFrom are page blocks: whole 4 KiB pages from
-// malloc that the thread which allocated one keeps when it frees it (ThreadPages).
+// Blocks from kPageFrom up to kHugeFrom are page blocks: malloc's, their lengths
+// whole 4 KiB pages, which the thread that allocated one keeps when it frees it
+// (ThreadPages).
 // Why: glibc gives a thread's free memory back to the kernel (madvise) once more
 // than 128 KiB of it lies at the top of the thread's heap, and a worker frees its
 // per-light blocks (a sweep's masks, a table by d^2, the steps' buckets) at the end
 // of every render, so the next render took every page again as a fault. On
 // large.png with 8 lights of 1e5, rendered again and again by a program that
-// leaves glibc's defaults, two threads took 953-969 us against 984-992 on one (AMD
-// EPYC, 2 vCPUs, 2026-12-24; 537-548 us against 976-982 with the blocks kept).
+// leaves glibc's defaults, two threads took 999-1,014 us against 991-1,001 on one
+// (AMD EPYC, 2 vCPUs, 2026-12-24; 556-579 us against 974-1,007 with them kept).
 // Smaller blocks come from calloc: a render's few never add up to what glibc trims.
 constexpr std::size_t kPageFrom = std::size_t{4} << 10;
 constexpr std::size_t kPage = std::size_t{4} << 10;
@@ -48,8 +79,14 @@ constexpr std::size_t round_up(std::size_t n, std::size_t to) { return (n + to -
 // Bounded, and small, because kept blocks stay resident: with 32 MiB blocks kept, a
 // 4096 x 4096 render on the column engine peaked 50 MB higher (its two 25 MB
 // buffers stayed mapped while the caller copied the image). It also holds page
-// blocks that a thread freed but another had made (see ThreadPages), bounded by
-// count too, so that a search of the list stays short.
+// blocks that a thread freed but another had made (see ThreadPages), within the
+// same 32 MiB and at most 64 of them, so that a search of the list stays short.
+// fork() copies only the forking thread: the mutex is held across a fork
+// (pthread_atfork), so that the child's copy is not left locked by a thread it
+// does not have.
+class BlockCache;
+BlockCache& cache();
+
 class BlockCache {
 public:
     static constexpr std::size_t kLargestKept = std::size_t{8} << 20;
@@ -57,7 +94,12 @@ public:
     static constexpr std::size_t kMostPageBlocksKept = 64;
 
     // Room for every block the cache may hold, so that keep() never allocates.
-    BlockCache() { blocks_.reserve(kMostKept / kHuge + kMostPageBlocksKept); }
+    BlockCache() {
+        blocks_.reserve(kMostKept / kHuge + kMostPageBlocksKept);
+        // Fails only for want of memory, and then a fork amid an allocation may hang the child.
+        static_cast<void>(pthread_atfork([] { cache().mutex_.lock(); }, [] { cache().mutex_.unlock(); },
+                                         [] { cache().mutex_.unlock(); }));
+    }
 
     // A cached block of exactly `length` bytes, the most recently kept one (its
     // pages are the likeliest still in cache), or null.
@@ -94,6 +136,8 @@ private:
     std::vector<Block> blocks_;
     std::size_t kept_ = 0;
     std::size_t page_blocks_ = 0;  // blocks shorter than a huge page
+
+    friend BlockCache& cache();
 };
 
 // Never destroyed: blocks freed by static destructors after main may still come back.
@@ -112,10 +156,14 @@ BlockCache& cache() {
 // block of the length: returned to malloc instead, such blocks grew the other
 // thread's heap past what glibc trims (two threads of the column engine, 8 lights
 // of 1e5 over 400 x 400 with walls: 4-62 faults in 380 renders, against 0-1; a
-// loop, 2026-12-24). Plain data, so that it can still be read after the thread's
-// destructors ran (`closed`: blocks freed then go back to malloc).
+// loop, 2026-12-24). At most 64 blocks of up to 68 KiB, 4.25 MiB, a thread that
+// allocates them, until it ends. Plain data, so that it can still be read after
+// the thread's destructors ran (`closed`: blocks freed then go back to malloc). The
+// closer is registered by the thread's first page block: one first made in a
+// static destructor, after the main thread's thread_local destructors ran, is
+// kept until the process ends.
 struct ThreadPages {
-    static constexpr std::size_t kMostKept = 64;  // 4 MiB at most
+    static constexpr std::size_t kMostKept = 64;
     struct Block {
         void* base;
         std::size_t length;
@@ -139,10 +187,13 @@ struct ThreadPages {
 constinit thread_local ThreadPages t_pages{};
 
 // Frees the thread's kept page blocks as it ends (a thread_local's destructor,
-// registered by its first use in keep()), and closes its list.
+// registered by its first page block), and closes its list.
 struct ThreadPagesCloser {
     ~ThreadPagesCloser() {
-        for (std::size_t i = 0; i < t_pages.count; ++i) std::free(t_pages.blocks[i].base);
+        for (std::size_t i = 0; i < t_pages.count; ++i) {
+            unpoison(t_pages.blocks[i].base, t_pages.blocks[i].length);
+            std::free(t_pages.blocks[i].base);
+        }
         t_pages.count = 0;
         t_pages.closed = true;
     }
@@ -151,12 +202,15 @@ thread_local ThreadPagesCloser t_pages_closer;
 
 void ThreadPages::keep(void* base, std::size_t length) {
     if (closed) {
+        unpoison(base, length);
         std::free(base);
         return;
     }
-    static_cast<void>(&t_pages_closer);
     if (count == kMostKept) {  // the least recently kept block makes room
-        if (!cache().keep(blocks[0].base, blocks[0].length)) std::free(blocks[0].base);
+        if (!cache().keep(blocks[0].base, blocks[0].length)) {
+            unpoison(blocks[0].base, blocks[0].length);
+            std::free(blocks[0].base);
+        }
         std::copy(blocks + 1, blocks + count, blocks);
         --count;
     }
@@ -167,25 +221,36 @@ void ThreadPages::keep(void* base, std::size_t length) {
 std::size_t page_block_length(std::size_t bytes) { return round_up(bytes + kPageHeader, kPage); }
 
 void* allocate_page_block(std::size_t bytes, bool clear) {
+    static_cast<void>(&t_pages_closer);  // constructed on first use: its destructor then runs at thread exit
     const std::size_t length = page_block_length(bytes);
     void* base = t_pages.take(length);
     if (!base) base = cache().take(length);
+    char* p = nullptr;
     if (base) {
-        if (clear) std::memset(static_cast<char*>(base) + kPageHeader, 0, bytes);  // only what this owner may read
+        unpoison(base, length);
+        p = static_cast<char*>(base) + kPageHeader;
+        if (clear) std::memset(p, 0, bytes);  // this owner's bytes only
     } else {
         base = clear ? std::calloc(1, length) : std::malloc(length);
         if (!base) throw std::bad_alloc();
+        p = static_cast<char*>(base) + kPageHeader;
     }
     *static_cast<PageHeader*>(base) = {.thread = &t_pages};
-    return static_cast<char*>(base) + kPageHeader;
+    poison(base, kPageHeader);
+    poison(p + bytes, length - kPageHeader - bytes);
+    return p;
 }
 
 void free_page_block(void* p, std::size_t bytes) noexcept {
     void* base = static_cast<char*>(p) - kPageHeader;
     const std::size_t length = page_block_length(bytes);
-    if (static_cast<const PageHeader*>(base)->thread == &t_pages) {
+    unpoison(base, kPageHeader);
+    const bool mine = static_cast<const PageHeader*>(base)->thread == &t_pages;
+    poison(base, length);  // kept: no one's until it is handed out again
+    if (mine) {
         t_pages.keep(base, length);
     } else if (!cache().keep(base, length)) {
+        unpoison(base, length);
         std::free(base);
     }
 }

@@ -12,13 +12,14 @@
 // buffer written whole (a decoded scene, the encoder's rows) takes one fault per
 // 2 MiB instead of 512. The price is residency: a touched huge page is 2 MiB
 // resident, however little of it is used (the benchmark's peaks stay within
-// their targets, docs/benchmark.md). Blocks under 64 KiB come from calloc, as
-// whole 4 KiB pages from 4 KiB up. Freed, huge blocks of up to 8 MiB are kept
-// for any thread, and page blocks by the thread that allocated them, for its own
-// next ones, or for any thread when another freed them (zeroed_array.cpp: glibc
-// would give a worker's freed pages back to the kernel, and the next render would
-// fault them in again). A reused block is cleared with a memset over its new
-// owner's bytes, so there the cost is per byte, not per page touched.
+// their targets, docs/benchmark.md). Blocks under 64 KiB come from calloc, from
+// 4 KiB up in lengths of whole 4 KiB pages ("page blocks"). Freed, huge blocks of
+// up to 8 MiB are kept for any thread (32 MiB in all), and page blocks by the
+// thread that allocated them, for its own next ones (64 a thread, until it ends),
+// or for any thread when another freed them (zeroed_array.cpp: glibc would give a
+// worker's freed pages back to the kernel, and the next render would fault them
+// in again). A reused block is cleared with a memset over its new owner's bytes,
+// so there the cost is per byte, not per page touched.
 #pragma once
 
 #include <algorithm>

@@ -142,7 +142,7 @@ private:
     Box set_{.x0 = std::numeric_limits<int>::max(), .y0 = std::numeric_limits<int>::max(),
              .x1 = std::numeric_limits<int>::min(), .y1 = std::numeric_limits<int>::min()};
     std::size_t row_bits_ = 0;  // bits per row, a multiple of 64
-    ZeroedArray<std::uint64_t> words_;  // zeroed_array.hpp: warm blocks reused across lights and threads
+    ZeroedArray<std::uint64_t> words_;  // zeroed_array.hpp: warm blocks reused from one light to the next
 };
 
 // The pixels of `targets` (clipped to the image) within squared distance max_d2

@@ -471,6 +471,13 @@ TEST(RenderMemory, RenderingAgainOnTwoThreadsFaultsInNoNewPages) {
     // block that the other thread holds when the column engine's threads trade
     // lights).
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RAYCASTER_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define RAYCASTER_TEST_SANITIZED 1
+#endif
+#endif
+#ifdef RAYCASTER_TEST_SANITIZED
     GTEST_SKIP() << "a sanitizer's allocator holds freed blocks back from reuse: every render takes new pages";
 #else
     for (const int size : {400, 300}) {

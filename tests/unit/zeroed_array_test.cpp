@@ -14,6 +14,17 @@
 #include "raycaster/image.hpp"
 #include "raycaster/zeroed_array.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define RAYCASTER_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RAYCASTER_TEST_ASAN 1
+#endif
+#endif
+#ifdef RAYCASTER_TEST_ASAN
+#include <sanitizer/asan_interface.h>
+#endif
+
 namespace raycaster {
 namespace {
 
@@ -74,10 +85,11 @@ TEST(ZeroedArray, APageBlockIsKeptByTheThreadThatFreedIt) {
     // second array gets the first's block back, cleared, on the thread that freed
     // it. Another thread cannot have it while it is kept (malloc does not hand out a
     // block it still counts as in use).
-    const std::size_t kept = detail::page_blocks_kept_by_this_thread();
     const std::uint8_t* first = nullptr;
+    std::size_t kept = 0;  // with `a` made (it may have taken a block kept before)
     {
         ZeroedArray<std::uint8_t> a(20'000);
+        kept = detail::page_blocks_kept_by_this_thread();
         std::memset(a.data(), 0xAB, a.size());
         first = a.data();
     }
@@ -120,6 +132,27 @@ TEST(ZeroedArray, APageBlockFreedByAnotherThreadIsNotKeptThere) {
     EXPECT_EQ(detail::page_blocks_kept_by_this_thread(), kept_here);  // not from this thread's own list
     EXPECT_TRUE(all_zero(again));
 }
+
+#ifdef RAYCASTER_TEST_ASAN
+TEST(ZeroedArray, UnderTheAddressSanitizerAPageBlockIsPoisonedPastItsBytesAndWhileKept) {
+    // The sanitizer sees a page block only as one larger malloc block that is never
+    // freed while kept: the library poisons what the owner may not touch, so that
+    // an overrun or a use after free is still reported.
+    const std::uint8_t* p = nullptr;
+    {
+        const ZeroedArray<std::uint8_t> a(10'000);
+        p = a.data();
+        EXPECT_FALSE(__asan_address_is_poisoned(p));
+        EXPECT_FALSE(__asan_address_is_poisoned(p + 9'999));
+        EXPECT_TRUE(__asan_address_is_poisoned(p + 10'000));
+        EXPECT_TRUE(__asan_address_is_poisoned(p - 1));  // the header
+    }
+    EXPECT_TRUE(__asan_address_is_poisoned(p));  // kept, owned by no one
+    const ZeroedArray<std::uint8_t> b(10'000);
+    ASSERT_EQ(b.data(), p);
+    EXPECT_FALSE(__asan_address_is_poisoned(p));
+}
+#endif
 
 TEST(ZeroedArray, AThreadFreesTheBlocksItKeptWhenItEnds) {
     // Run under the address sanitizer's leak check, a kept block that outlived its
