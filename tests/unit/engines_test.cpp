@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include "raycaster/render.hpp"
 #include "test_support.hpp"
-
-#include <sys/resource.h>
 
 namespace raycaster {
 namespace {
@@ -450,6 +450,15 @@ TEST(RenderArguments, StatsCountThreads) {
     EXPECT_EQ(stats.threads, 0);
 }
 
+// A sanitizer's allocator, which holds freed blocks back from reuse.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RAYCASTER_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define RAYCASTER_TEST_SANITIZED 1
+#endif
+#endif
+
 // Minor page faults of this process so far.
 long page_faults() {
     rusage usage{};
@@ -470,13 +479,6 @@ TEST(RenderMemory, RenderingAgainOnTwoThreadsFaultsInNoNewPages) {
     // 2 pages at most (one render may take more: a stack growing, or, under load, a
     // block that the other thread holds when the column engine's threads trade
     // lights).
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define RAYCASTER_TEST_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define RAYCASTER_TEST_SANITIZED 1
-#endif
-#endif
 #ifdef RAYCASTER_TEST_SANITIZED
     GTEST_SKIP() << "a sanitizer's allocator holds freed blocks back from reuse: every render takes new pages";
 #else
